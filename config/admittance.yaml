@@ -10,8 +10,9 @@ lesson: lesson.yaml        # lesson plan; `dtr-admittance --lesson FILE` overrid
 mode: velocity             # velocity (eq. 1, CiA 402 CSV, default) | torque (eq. 3, CST)
 rate_hz: 1000              # nominal loop rate (the loop runs on each dtr/ft/wrench sample)
 max_dt_s: 0.005            # a longer gap between steps is integrated as this long
-wrench_sign: robot_on_partner   # dtr/ft/wrench = wrench the robot applies to the partner
-                                # (Fi of eq. 1) | partner_on_robot (negated)
+wrench_sign: partner_on_robot   # dtr/ft/wrench carries the ATI convention of dtr-ft-sensor
+                                # (docs/ft_sensor.md): the wrench the partner applies to the
+                                # robot, negated into Fi of eq. 1 | robot_on_partner (= Fi)
 
 # Per axis of X = [x, y, phi, q1, q2, q3, q4]:
 #   interaction: Fi enters eq. 1 (else Fi = Fd = 0: the axis tracks Xd')

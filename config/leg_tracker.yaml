@@ -53,17 +53,18 @@ tracker:
     split_depth: 0.025        # m, junction depth between two touching legs
 
   tracking:
-    acceleration_sigma: 8.0   # m/s^2/sqrt(Hz), constant-velocity model's white acceleration at rest,
+    acceleration_sigma: 1.5   # m/s^2/sqrt(Hz), constant-velocity model's white acceleration at rest,
     acceleration_sigma_per_speed: 0.0  # plus this per m/s of the leg's speed
     measurement_sigma: 0.0015 # m, floor of a detection's noise (centre from the arc's width)
     fit_sigma: 0.006          # m, noise of a detection from a circle fit (a partly hidden leg)
     initial_velocity_sigma: 1.0
-    gate_chi2: 16.0           # squared Mahalanobis gate
+    gate_chi2: 16.0           # squared Mahalanobis gate...
+    gate_sigma_floor: 0.02    # m, ...with the innovation covariance at least this
     gate_distance: 0.30       # m, Euclidean gate
     guided_margin: 0.04       # m: a leg without a detection is refitted from the points
     guided_min_points: 5      #   within radius + margin of its prediction
     guided_sigma: 0.012       # m
-    occluded_velocity_decay_s: 0.3  # s, a hidden leg's velocity decays (it is standing)
+    occluded_velocity_decay_s: 0.15 # s, a hidden leg's velocity decays (it is standing)
     max_occluded_s: 1.0       # s hidden behind something: then lost
     max_missing_s: 0.25       # s not seen although in view: then lost
     max_position_sigma: 0.20  # m

@@ -3,8 +3,8 @@ wait_for_readers_s: 1.0   # publish: time for readers to match before the first 
 linger_s: 1.0             # after the last sample: time for reliable readers to acknowledge (s), [0, 60]
 loop_gap_s: 0.1           # --loop: pause between two passes, recording time (s), [0, 3600]
 regression:
-  # Cores that --regression runs (--cores overrides): coach (dtr::coach_node); admittance
-  # is accepted once its core library exists (until then dtr-replay says it is not built).
+  # Cores that --regression runs (--cores overrides): coach (dtr::coach_node). admittance
+  # is a known name, not wired in yet (dtr-replay says so); see docs/tools.md.
   cores: [coach]
   # Fields not compared: bookkeeping of the writer (sequence, participant name) and the
   # student's name (the core scores a fresh student of its own).

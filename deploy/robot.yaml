@@ -30,12 +30,14 @@ boards:
         restart: on-failure
         max_restarts: 5
         restart_delay_s: 2
+        realtime_priority: 80   # SCHED_FIFO (the unit's LimitRTPRIO allows it)
       - name: ft-sensor
         command: ${BIN}/dtr-ft-sensor
         args: [--domain, "${DOMAIN}", --qos, "${QOS}", --config, "${CONFIG}/ft_sensor.yaml", --sensor, "${FT_SENSOR}"]
         restart: on-failure
         max_restarts: 5
         restart_delay_s: 1
+        realtime_priority: 80
       - name: leg-tracker
         command: ${BIN}/dtr-leg-tracker
         args: [--domain, "${DOMAIN}", --qos, "${QOS}", --config, "${CONFIG}/leg_tracker.yaml",
@@ -52,6 +54,7 @@ boards:
         restart: on-failure        # a restarted controller holds zero until the drives are re-enabled
         max_restarts: 3
         restart_delay_s: 2
+        realtime_priority: 80
       - name: record
         command: ${BIN}/dtr-record
         args: [--domain, "${DOMAIN}", --qos, "${QOS}", -o, "${DATA}/recordings/lesson.mcap", --split-duration, "600"]

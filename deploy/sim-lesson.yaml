@@ -36,6 +36,8 @@ boards:
         optional: true          # the lesson runs without a recorder
         required: false
         stop_timeout_s: 10      # it closes the MCAP file (summary, indexes)
+        realtime_priority: 20   # every DDS participant real-time: a normal-priority one holding a
+                                # shared-memory port while a compiler runs would stall the others
       - name: sim
         command: ${BIN}/dtr-sim
         args: [--domain, "${DOMAIN}", --qos, "${QOS}", --config, "${CONFIG}/sim.yaml",
@@ -45,16 +47,22 @@ boards:
                --lrf-port, "lrf_left_link=${LRF_LEFT_PORT}", --lrf-port, "lrf_right_link=${LRF_RIGHT_PORT}"]
         ready_when: truth on    # the emulated devices listen
         stop_timeout_s: 5       # it saves what the student learned
+        realtime_priority: 50   # the hardware does not wait: SCHED_FIFO where allowed (root,
+                                # RLIMIT_RTPRIO), else normal scheduling with a warning
       - name: ft-sensor
         command: ${BIN}/dtr-ft-sensor
         args: [--domain, "${DOMAIN}", --qos, "${QOS}", --config, "${CONFIG}/ft_sensor.yaml",
                --sensor, "127.0.0.1:${FT_PORT}"]
         after: [sim]
+        realtime_priority: 45
+
       - name: joint-servo
         command: ${BIN}/dtr-joint-servo
         args: [--domain, "${DOMAIN}", --qos, "${QOS}", --config, "${CONFIG}/joint_servo.yaml",
                --bus, "${CAN_BUS}"]
         after: [sim]
+        realtime_priority: 45
+
       - name: leg-tracker
         command: ${BIN}/dtr-leg-tracker
         args: [--domain, "${DOMAIN}", --qos, "${QOS}", --config, "${CONFIG}/leg_tracker.yaml",
@@ -63,11 +71,15 @@ boards:
         after: [sim]
         restart: on-failure
         max_restarts: 3
+        required: false         # the controller dances without leg tracks (the partner estimate
+                                # keeps its prior); its death is reported, the lesson goes on
+        realtime_priority: 30
       - name: coach
         command: ${BIN}/dtr-coach
         args: [run, --domain, "${DOMAIN}", --qos, "${QOS}", --config, "${CONFIG}/coach.yaml",
                --student, "${STUDENT}", --mode, "${MODE}", --db, "${STUDENTS_DIR}/students.db"]
         after: [sim]
+        realtime_priority: 20
       - name: face
         command: ${BIN}/dtr-face
         args: [run, --domain, "${DOMAIN}", --qos, "${QOS}", --config, "${CONFIG}/face.yaml",
@@ -76,9 +88,11 @@ boards:
         after: [sim]
         restart: on-failure     # the face comes back and shows the last state (transient local)
         required: false
+        realtime_priority: 20
       - name: admittance
         command: ${BIN}/dtr-admittance
         args: [run, --domain, "${DOMAIN}", --qos, "${QOS}", --config, "${ADMITTANCE_CONFIG}",
                --lesson, "${LESSON}"]
         after: [ft-sensor, joint-servo, leg-tracker, coach]
         start_delay_s: 2        # the servo has booted and enabled the drives
+        realtime_priority: 45

@@ -1,6 +1,6 @@
 // face_bench: what the face display costs at the screen's resolution (800 x 480).
 //   1. the core: FaceStateMachine + FaceRenderer, every frame animating (the worst case);
-//   2. the display path in this process: cv::imshow + cv::waitKey(1) on Xvfb;
+//   2. the display path in this process: cv::imshow + cv::pollKey on Xvfb;
 //   3. the dtr-face node as a process during a simulated lesson (feedback per figure, a
 //      beat every 2/3 s), headless, headless with --video, and with a window on Xvfb (also
 //      idle: one score, then only blinks):
@@ -143,10 +143,11 @@ std::string start_xvfb(Child& xvfb, const std::string& dir) {
   return "";
 }
 
-// 2. The display path: imshow + waitKey(1) of a new frame every time (worst case).
+// 2. The display path, as dtr-face does it: imshow + pollKey of a new frame every time (the
+// worst case).
 void bench_display(const std::string& display, int frames) {
   if (display.empty()) {
-    std::printf("2. display path: skipped (no Xvfb)\n");
+    std::printf("2. display path: skipped (Xvfb did not start)\n");
     return;
   }
   ::setenv("DISPLAY", display.c_str(), 1);
@@ -164,14 +165,14 @@ void bench_display(const std::string& display, int frames) {
     const cv::Mat& f = r.render(sm.step(t), t);
     const double c0 = thread_cpu_s();
     cv::imshow("bench", f);
-    cv::waitKey(1);
+    cv::pollKey();
     if (i >= 30) cpu_ms.push_back((thread_cpu_s() - c0) * 1e3);  // after the window settled
   }
   cv::destroyAllWindows();
   cv::waitKey(1);
   ::unsetenv("DISPLAY");
   const Stats c = stats(cpu_ms);
-  std::printf("2. display path on Xvfb, imshow + waitKey(1) per frame (%d frames)\n", frames);
+  std::printf("2. display path on Xvfb, imshow + pollKey per frame (%d frames)\n", frames);
   std::printf("   CPU per frame: mean %.3f ms, p99 %.3f ms -> %.1f %% of one core at 60 frames/s\n",
               c.mean, c.p99, c.mean * 60.0 / 10.0);
 }
@@ -210,8 +211,9 @@ void bench_node(const char* label, int domain, double seconds, std::vector<std::
   auto fig = p.make_writer<msg::FigureEvent>(dtr::topics::kFigureEvent);
   auto health = p.make_reader<msg::Health>(dtr::topics::kHealth);
 
+  const char* level = std::getenv("FACE_BENCH_NODE_LOG");  // e.g. debug
   std::vector<std::string> argv{binary(), "run", "--domain", std::to_string(domain), "--qos",
-                                qos_file(), "--log-level", "warn"};
+                                qos_file(), "--log-level", level ? level : "warn"};
   argv.insert(argv.end(), extra.begin(), extra.end());
   Child node(argv, dir + "/node.log", env);
   if (!fb.wait_for_readers(1, 30s)) {
@@ -263,6 +265,7 @@ void bench_node(const char* label, int domain, double seconds, std::vector<std::
     }
   }
   node.stop();
+  if (level != nullptr) std::printf("%s", read_file(dir + "/node.log").c_str());
   std::printf("3. node, %s, %.0f s %s (%d feedback samples, %d beats)\n", label, elapsed,
               lesson ? "of lesson" : "idle", samples, beats);
   std::printf("   CPU %.1f %% of one core", 100.0 * cpu / elapsed);

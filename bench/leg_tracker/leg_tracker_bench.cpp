@@ -9,7 +9,8 @@
 // Prints: processing time per pair of 1081-point scans (median, p99, max), leg position
 // and velocity RMSE (all frames, frames with the leg seen, frames predicted), identity
 // swaps, time the legs are occluded in the ground truth and the time lost, per figure type.
-//   bench_leg_tracker [--repeats 10] [--noise 0.01] [--seed 1] [--csv FILE]
+//   bench_leg_tracker [--repeats 10] [--noise 0.01] [--mixed-pixels 0.5] [--seed 1]
+//                     [--lasers both|left|right] [--config FILE] [--csv FILE]
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -75,6 +76,7 @@ int main(int argc, char** argv) {
   double mixed = 0.5;
   unsigned long long seed = 1;
   std::string csv;
+  std::string lasers = "both";
   std::string config = std::string(DTR_CONFIG_DIR) + "/leg_tracker.yaml";
   app.add_option("--repeats", repeats, "Rounds of the six figures")->capture_default_str();
   app.add_option("--noise", noise, "Range noise sigma (m)")->capture_default_str();
@@ -82,6 +84,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "Noise seed")->capture_default_str();
   app.add_option("--config", config, "Tracker configuration")->capture_default_str();
   app.add_option("--csv", csv, "Write per-frame truth and estimates here");
+  app.add_option("--lasers", lasers, "Which lasers the tracker uses: both, left, right")
+      ->check(CLI::IsMember({"both", "left", "right"}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   const lt::NodeConfig node = lt::load_node_config(config);
@@ -123,7 +128,7 @@ int main(int argc, char** argv) {
     double n = 0, radial = 0, radial2 = 0, tang2 = 0, sigma2 = 0;
   } det[2];
   std::size_t max_segments = 0, max_candidates = 0, sum_candidates = 0, max_points = 0;
-  Errors all, seen, predicted;
+  Errors all, seen, predicted, partner;
   std::map<std::string, Errors> per_figure;
   std::size_t frames_total = 0, swaps = 0, swapped_frames = 0, lost_frames = 0;
   std::size_t occluded_frames[2] = {0, 0}, occluded_lost[2] = {0, 0}, occluded_seen[2] = {0, 0};
@@ -171,13 +176,18 @@ int main(int argc, char** argv) {
       s.input.ranges = s.ranges.data();
       s.input.count = s.ranges.size();
     }
-    const lt::ScanInput inputs[2] = {sensors[0].input, sensors[1].input};
+    lt::ScanInput inputs[2] = {sensors[0].input, sensors[1].input};
+    std::size_t n_inputs = 2;
+    if (lasers == "right") inputs[0] = inputs[1];
+    if (lasers != "both") n_inputs = 1;
+    // As dtr-leg-tracker does: the newest scan's middle step (the tracker stamps its output
+    // at the last measurement when that is later).
     std::int64_t time_ns = 0;
-    for (const auto& in : inputs) time_ns = std::max(time_ns, lt::scan_mid_time_ns(in));
+    for (std::size_t i = 0; i < n_inputs; ++i) time_ns = std::max(time_ns, lt::scan_mid_time_ns(inputs[i]));
     timespec cpu0{}, cpu1{};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu0);
     const auto c0 = std::chrono::steady_clock::now();
-    const lt::LegTrackerOutput& o = tracker.step(time_ns, inputs, 2);
+    const lt::LegTrackerOutput& o = tracker.step(time_ns, inputs, n_inputs);
     const auto c1 = std::chrono::steady_clock::now();
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu1);
     step_us.push_back(std::chrono::duration<double, std::micro>(c1 - c0).count());
@@ -216,8 +226,9 @@ int main(int argc, char** argv) {
     const Eigen::Vector2d base(g.base.x, g.base.y);
     const Eigen::Vector2d tl = g.left - base, tr = g.right - base;
     const Eigen::Vector2d tlv = g.left_vel - g.base_vel, trv = g.right_vel - g.base_vel;
-    const int rays[2] = {sensors[0].left_hits + sensors[1].left_hits,
-                         sensors[0].right_hits + sensors[1].right_hits};
+    const bool use0 = lasers != "right", use1 = lasers != "left";
+    const int rays[2] = {(use0 ? sensors[0].left_hits : 0) + (use1 ? sensors[1].left_hits : 0),
+                         (use0 ? sensors[0].right_hits : 0) + (use1 ? sensors[1].right_hits : 0)};
     const bool one_laser_blind[2] = {std::min(sensors[0].left_hits, sensors[1].left_hits) < 3,
                                      std::min(sensors[0].right_hits, sensors[1].right_hits) < 3};
     if (out) {
@@ -269,12 +280,17 @@ int main(int argc, char** argv) {
       any_predicted = any_predicted || !e.visible();
     }
     predicted_frames += any_predicted;
+    if (o.left.active() && o.right.active()) {
+      const Eigen::Vector2d pc = 0.5 * (tl + tr), pv = 0.5 * (tlv + trv);
+      partner.add((o.partner_position - pc).squaredNorm(), (o.partner_velocity - pv).squaredNorm());
+    }
   }
 
   const double frame_s = T;
   std::printf("leg tracker benchmark: %zu rounds of the six Waltz figures (%.0f s, %zu scan pairs), "
-              "2 x UST-10LX (%s, %s), noise %.1f mm, mixed pixels %.0f %%\n",
-              repeats, duration, step_us.size(), frames[0], frames[1], noise * 1e3, mixed * 100);
+              "UST-10LX %s (%s, %s), noise %.1f mm, mixed pixels %.0f %%\n",
+              repeats, duration, step_us.size(), lasers == "both" ? "x 2" : lasers.c_str(), frames[0],
+              frames[1], noise * 1e3, mixed * 100);
   std::printf("processing time per pair of 1081-point scans (thread CPU time): median %.1f us, p99 %.1f us, "
               "max %.1f us (target < 500 us); wall clock: median %.1f us, p99 %.1f us\n",
               percentile(step_cpu_us, 0.5), percentile(step_cpu_us, 0.99), percentile(step_cpu_us, 1.0),
@@ -296,6 +312,8 @@ int main(int argc, char** argv) {
               all.pos_rmse() * 100, seen.pos_rmse() * 100, seen.n, predicted.pos_rmse() * 100, predicted.n);
   std::printf("leg velocity RMSE: %.2f cm/s (target < 5 cm/s); seen %.2f cm/s, predicted %.2f cm/s\n",
               all.vel_rmse() * 100, seen.vel_rmse() * 100, predicted.vel_rmse() * 100);
+  std::printf("partner centre (mid-point of the legs): position RMSE %.2f cm, velocity RMSE %.2f cm/s\n",
+              partner.pos_rmse() * 100, partner.vel_rmse() * 100);
   std::printf("identity swaps: %zu (target 0); frames swapped %zu of %zu\n", swaps, swapped_frames,
               frames_total);
   std::printf("hidden from one of the two lasers (< 3 of its rays on the leg): left %.2f s, right %.2f s\n",

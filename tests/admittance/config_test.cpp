@@ -45,6 +45,8 @@ TEST(AdmittanceConfig, DefaultsAreThePapersValues) {
   EXPECT_EQ(c.axes[kPhi].fd_min, -10.0);
   EXPECT_EQ(c.axes[kPhi].fd_max, 10.0);
   EXPECT_EQ(c.safety.hard_limit_factor, 1.25);
+  EXPECT_EQ(AdmittanceConfig::load_file(testing::config_path("admittance.yaml")).wrench_sign,
+            WrenchSign::partner_on_robot);  // dtr-ft-sensor's ATI convention
   EXPECT_EQ(c.stability.partner_mass_kg, 70.0);
   EXPECT_EQ(s.lesson.tempo_bars_per_min, 30.0);
   EXPECT_EQ(s.lesson.figures.size(), 6u);
@@ -78,7 +80,7 @@ TEST(AdmittanceConfig, StrictKeysAndRanges) {
       {"hard_limit_factor: 1.25", "hard_limit_factor: 0.9", "safety.hard_limit_factor"},
       {"partner_mass_kg: 70", "partner_mass_kg: 0", "stability.partner_mass_kg"},
       {"forgetting: 0.995", "forgetting: 1.5", "stability.forgetting"},
-      {"wrench_sign: robot_on_partner", "wrench_sign: up", "wrench_sign"},
+      {"wrench_sign: partner_on_robot", "wrench_sign: up", "wrench_sign"},
   };
   for (const Case& c : cases) {
     const std::string path = write_temp("bad.yaml", replace(with_paths(good), c.from, c.to));

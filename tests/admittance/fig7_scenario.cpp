@@ -9,7 +9,8 @@
 namespace dtr::admittance::testing {
 
 Fig7Result run_fig7(const std::string& config_dir, const Fig7Options& o) {
-  const AdmittanceConfig cfg = AdmittanceConfig::load_file(config_dir + "/admittance.yaml");
+  AdmittanceConfig cfg = AdmittanceConfig::load_file(config_dir + "/admittance.yaml");
+  cfg.wrench_sign = WrenchSign::robot_on_partner;  // the sensor model below gives Fi
   const RobotModel model = RobotModel::load(cfg.urdf);
   const auto figures = figure_db::FigureDatabase::load_directory(cfg.figures_dir);
   LessonPlan lesson;

@@ -236,6 +236,20 @@ TEST(StopPaths, HardForceLimit) {
   EXPECT_NE(r.detail.find("Fi_x = 55.0 N"), std::string::npos) << r.detail;
 }
 
+TEST(StopPaths, HardForceLimitInTheSensorsConvention) {
+  // The shipped sign: dtr-ft-sensor publishes what the partner applies to the robot, so a
+  // robot pushing into a stopped partner reads -55 N on x.
+  Dancer d;
+  d.s.cfg.wrench_sign = WrenchSign::partner_on_robot;
+  d.core = d.s.core();
+  get_moving(d);
+  d.force = {-55.0, 0.0, 0.0};
+  const RampCheck r = check_ramp(d, {});
+  expect_within_ramp(r, 12);
+  EXPECT_EQ(r.reason, msg::STOP_FORCE_LIMIT);
+  EXPECT_NE(r.detail.find("Fi_x = 55.0 N"), std::string::npos) << r.detail;
+}
+
 TEST(StopPaths, DrivesNotEnabledHoldWithoutAStopRequest) {
   Dancer d;
   get_moving(d);

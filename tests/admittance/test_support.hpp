@@ -28,6 +28,9 @@ struct Setup {
 
   static Setup load() {
     AdmittanceConfig cfg = AdmittanceConfig::load_file(config_path("admittance.yaml"));
+    // The tests give the wrench as Fi (the robot on the partner); the shipped sign (the
+    // ATI convention of dtr-ft-sensor) is tested on its own (config_test, stop_test).
+    cfg.wrench_sign = WrenchSign::robot_on_partner;
     RobotModel model = RobotModel::load(cfg.urdf);
     figure_db::FigureDatabase figures = figure_db::FigureDatabase::load_directory(cfg.figures_dir);
     LessonPlan lesson = LessonPlan::load_file(cfg.lesson);

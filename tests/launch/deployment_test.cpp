@@ -39,6 +39,12 @@ TEST(Deployment, LoadsWithVariablesAndDefaults) {
   EXPECT_EQ(b.restart, RestartPolicy::on_failure);
   EXPECT_EQ(b.env.at("X"), "/usr/bin/out");
   EXPECT_EQ(b.after, std::vector<std::string>{"a"});
+  EXPECT_EQ(b.realtime_priority, 0);
+  const Deployment rt = Deployment::from_string(
+      "name: rt\nboards:\n  - name: b\n    processes:\n      - {name: a, command: x, realtime_priority: 40, nice: 5}\n",
+      "rt.yaml");
+  EXPECT_EQ(rt.processes[0].realtime_priority, 40);
+  EXPECT_EQ(rt.processes[0].nice, 5);
 }
 
 TEST(Deployment, SetOverridesAVariable) {
@@ -68,6 +74,7 @@ TEST(Deployment, ErrorsNameTheFileAndTheKey) {
                "cycle");
   expect_error(head + "      - {name: a, command: x, stop_timeout_s: 0}\n", "stop_timeout_s");
   expect_error(head + "      - {command: x}\n", "name");
+  expect_error(head + "      - {name: a, command: x, realtime_priority: 100}\n", "realtime_priority");
 }
 
 TEST(Deployment, OnlyBoardKeepsItsProcessesAndDropsRemoteDependencies) {

@@ -13,6 +13,8 @@ endif()
 # The whole system over DDS for one short lesson (~1 min). It needs every executable; a
 # missing one makes it skip with a message naming it.
 dtr_add_test(sim_e2e SOURCES ${_st}/e2e_lesson_test.cpp DEPS dtr::common LABELS e2e TIMEOUT 180)
+# Real-time processes with 5-50 ms deadlines: nothing else runs beside it.
+set_tests_properties(sim_e2e PROPERTIES RUN_SERIAL TRUE)
 foreach(_exe IN ITEMS dtr-launch dtr-sim dtr-ft-sensor dtr-joint-servo dtr-leg-tracker dtr-admittance
                       dtr-coach dtr-face dtr-record)
   if(TARGET ${_exe})

@@ -152,7 +152,7 @@ bool FrameOutputs::show(const cv::Mat& frame, bool changed) noexcept {
       cv::imshow(cfg_.screen.window_title, frame);
       ++shown_;
     }
-    cv::waitKey(1);  // the window's event loop (Qt) runs here
+    cv::pollKey();  // the window's events (Qt) are processed here, without waiting
     return true;
   } catch (const cv::Exception& e) {
     set_error("window", e.what());

@@ -141,6 +141,8 @@ Deployment Deployment::from_string(const std::string& yaml, const std::string& s
       s.ends_deployment = p.get_or<bool>("ends_deployment", false);
       s.optional = p.get_or<bool>("optional", false);
       s.stop_timeout_s = p.get_or<double>("stop_timeout_s", 5.0);
+      s.realtime_priority = p.get_or<int>("realtime_priority", 0);
+      s.nice = p.get_or<int>("nice", 0);
       ConfigValidator v(source);
       const std::string pre = "boards." + board + ".processes." + s.name + ".";
       v.require(!s.command.empty(), pre + "command", "''", "an executable");
@@ -149,6 +151,8 @@ Deployment Deployment::from_string(const std::string& yaml, const std::string& s
       v.in_range(pre + "ready_timeout_s", s.ready_timeout_s, 0.1, 3600.0);
       v.in_range(pre + "start_delay_s", s.start_delay_s, 0.0, 3600.0);
       v.in_range(pre + "stop_timeout_s", s.stop_timeout_s, 0.1, 600.0);
+      v.in_range(pre + "realtime_priority", s.realtime_priority, 0, 99);
+      v.in_range(pre + "nice", s.nice, -20, 19);
       d.processes.push_back(std::move(s));
     }
   }

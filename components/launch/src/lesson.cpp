@@ -3,6 +3,7 @@
 // shows a progress line, records the lesson's topics as CSV (and MCAP through dtr-record
 // when it exists), stops everything when the lesson ends, copies the student's files,
 // writes the report (tools/report/make_report.py) and prints `run folder: DIR` last.
+#include <sched.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -45,6 +46,7 @@ struct LessonOptions {
   std::vector<std::string> sets;
   bool verbose = false;
   bool report = true;
+  bool realtime = true;
   double operator_reset_s = 3.0;
   std::string wrench_sign = "partner_on_robot";
 };
@@ -222,6 +224,24 @@ int lesson(const LessonOptions& o) {
                 o.student + " (" + o.mode + "), run folder " + out.string() + "\n",
             true);
 
+  // Real time: the lesson's processes have deadlines of 5-100 ms. With SCHED_FIFO (root or
+  // RLIMIT_RTPRIO) a busy machine (a compiler on every core) does not stall them; the
+  // launcher's own DDS participant too (an ordinary-priority participant holding a shared-
+  // memory port would make the real-time ones wait: priority inversion).
+  if (o.realtime) {
+    sched_param sp{};
+    sp.sched_priority = 20;
+    if (::sched_setscheduler(0, SCHED_FIFO, &sp) == 0) {
+      term.line("real-time scheduling: SCHED_FIFO (the processes get their deployment priorities)\n", true);
+    } else {
+      term.line("real-time scheduling not allowed (SCHED_FIFO needs root or RLIMIT_RTPRIO): normal "
+                "scheduling, the lesson needs an otherwise idle machine\n", true);
+      for (auto& p : d.processes) p.realtime_priority = 0;
+    }
+  } else {
+    for (auto& p : d.processes) p.realtime_priority = 0;
+  }
+
   DdsOptions dds;
   dds.domain = o.domain;
   dds.qos_file = vars["QOS"];
@@ -377,6 +397,8 @@ int run_lesson(int argc, char** argv) {
   app.add_option("--set", o.sets, "Override a deployment variable NAME=VALUE");
   app.add_flag("--verbose", o.verbose, "Also show every process's output (always in logs/lesson.log)");
   app.add_flag("!--no-report", o.report, "Do not write the report");
+  app.add_flag("!--no-realtime", o.realtime,
+               "Do not use SCHED_FIFO for the launcher and the processes (see docs/sim.md)");
   app.add_option("--operator-reset", o.operator_reset_s,
                  "The simulated teacher resets a stop of the robot this many seconds after it "
                  "(and once when everything is up); 0 = never")

@@ -2,6 +2,8 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sched.h>
+#include <sys/resource.h>
 #include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -205,6 +207,8 @@ void Supervisor::start(Child& c, double now) {
   for (auto& e : env) envp.push_back(e.data());
   envp.push_back(nullptr);
   const std::string cwd = c.spec.cwd;
+  const int rt_priority = c.spec.realtime_priority;
+  const int nice_value = c.spec.nice;
   const pid_t parent = ::getpid();
 
   const pid_t pid = ::fork();
@@ -226,6 +230,15 @@ void Supervisor::start(Child& c, double now) {
     ::signal(SIGTERM, SIG_DFL);
     ::signal(SIGCHLD, SIG_DFL);
     ::signal(SIGPIPE, SIG_DFL);
+    if (rt_priority > 0) {
+      sched_param sp{};
+      sp.sched_priority = rt_priority;
+      if (::sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+        const char msg[] = "dtr-launch: SCHED_FIFO refused (no CAP_SYS_NICE / RLIMIT_RTPRIO): normal scheduling\n";
+        (void)!::write(err[1], msg, sizeof msg - 1);
+      }
+    }
+    if (nice_value != 0) (void)::setpriority(PRIO_PROCESS, 0, nice_value);
     const int devnull = ::open("/dev/null", O_RDONLY);
     if (devnull >= 0) ::dup2(devnull, 0);
     ::dup2(out[1], 1);

@@ -200,8 +200,14 @@ bool LegDetector::single(const ScanPoint* pts, std::size_t b, std::size_t e, boo
     r0 = g.radius;
   }
   // Refined in range space (unbiased under range noise, sub-step edges).
-  const CircleFit f = fit_circle_rays(scratch_.data(), ranges_.data(), n, o, c0, r0, leg_.radius,
-                                      leg_.point_sigma, leg_.radius_sigma, 3.0 * leg_.point_sigma);
+  const double step_width = (r0 + (c0 - o).norm()) * std::abs(angle_increment);
+  const double width_radius_sigma = std::max(0.5 * step_width, 1e-4);
+  // The arc's width gives the radius to about a step (its count of rays does not depend on
+  // the range noise): a tight prior then; a weak one around the configured radius otherwise.
+  const CircleFit f = fit_circle_rays(scratch_.data(), ranges_.data(), n, o, c0, r0,
+                                      from_width ? r0 : leg_.radius, leg_.point_sigma,
+                                      from_width ? width_radius_sigma : leg_.radius_sigma,
+                                      3.0 * leg_.point_sigma);
   if (!f.ok) {
     why = Rejection::kFitFailed;
     return false;
@@ -231,7 +237,8 @@ bool LegDetector::single(const ScanPoint* pts, std::size_t b, std::size_t e, boo
   out.points = static_cast<std::uint16_t>(std::min<std::size_t>(n, 65535));
   const double ps = leg_.point_sigma;
   const double floor = from_width ? measurement_sigma_ : fit_sigma_;
-  out.sigma = std::sqrt(floor * floor + ps * ps / static_cast<double>(n));
+  // About half the arc carries the position (the rest grazes): 4 sigma^2 / n.
+  out.sigma = std::sqrt(floor * floor + 4.0 * ps * ps / static_cast<double>(n));
   out.width = width;
   out.sensor = sensor;
   out.from_split = false;

@@ -65,6 +65,7 @@ void LegTracker::set_reason(char* buf, const char* fmt, ...) noexcept {
 }
 
 void LegTracker::detect(const ScanInput& s) noexcept {
+  const std::size_t c0 = n_candidates_;
   const std::size_t begin = n_points_;
   n_points_ += projector_.project(s, points_.data() + begin, points_.size() - begin);
   const std::size_t first_segment = n_segments_;
@@ -78,6 +79,18 @@ void LegTracker::detect(const ScanInput& s) noexcept {
                                            kMaxCandidates - n_candidates_);
     for (std::size_t j = n_candidates_; j < n_candidates_ + n; ++j) used_[j] = false;
     n_candidates_ += n;
+  }
+  // Two candidates of one scan closer than 1.4 radii are one leg seen in pieces (legs do not
+  // overlap): keep the one with more points.
+  for (std::size_t a = c0; a < n_candidates_; ++a) {
+    for (std::size_t b = a + 1; b < n_candidates_;) {
+      if ((candidates_[a].centre - candidates_[b].centre).norm() < 1.4 * config_.legs.radius) {
+        if (candidates_[b].points > candidates_[a].points) candidates_[a] = candidates_[b];
+        candidates_[b] = candidates_[--n_candidates_];
+      } else {
+        ++b;
+      }
+    }
   }
 }
 
@@ -116,42 +129,55 @@ void LegTracker::associate(std::size_t begin, std::size_t end) noexcept {
   const TrackingConfig& k = config_.tracking;
   double cost[2][kMaxCandidates];
   bool ok[2][kMaxCandidates];
-  double miss[2] = {0.0, 0.0};
+  // The gate's innovation covariance has a floor (gate_sigma_floor): a confident track that
+  // lags a fast swing by a few centimetres still takes its leg.
+  const double floor2 = k.gate_sigma_floor * k.gate_sigma_floor;
   for (int s = 0; s < 2; ++s) {
     const Track& t = tracks_[s];
     for (std::size_t j = begin; j < end; ++j) ok[s][j] = false;
     if (t.state == LegState::kLost) continue;
-    double ld_ref = 0.0;
-    t.kf.mahalanobis2(t.kf.position(), k.measurement_sigma, &ld_ref);
-    miss[s] = k.gate_chi2 + ld_ref;
     for (std::size_t j = begin; j < end; ++j) {
       const LegCandidate& c = candidates_[j];
-      double ld = 0.0;
-      const double d2 = t.kf.mahalanobis2(c.centre, c.sigma, &ld);
+      const double sigma = std::sqrt(c.sigma * c.sigma + floor2);
+      const double d2 = t.kf.mahalanobis2(c.centre, sigma);
       if (d2 <= k.gate_chi2 && (c.centre - t.kf.position()).norm() <= k.gate_distance) {
         ok[s][j] = true;
-        cost[s][j] = d2 + ld;
+        cost[s][j] = d2 - k.gate_chi2;  // against leaving the track without a detection
       }
     }
   }
   const bool la = tracks_[0].state != LegState::kLost, ra = tracks_[1].state != LegState::kLost;
-  double best = miss[0] + miss[1];
+  // A candidate nearer to the other leg's prediction is not given to this leg while the
+  // other one goes without, nor while this leg is coming back from being hidden and the other
+  // is seen (a hidden leg's grown covariance must not steal its neighbour's detection).
+  const auto nearer_other = [&](int s, std::size_t j) noexcept {
+    const int o = 1 - s;
+    if (tracks_[o].state == LegState::kLost) return false;
+    return (candidates_[j].centre - tracks_[o].kf.position()).norm() <
+           (candidates_[j].centre - tracks_[s].kf.position()).norm();
+  };
+  const auto steals = [&](int s, std::size_t j) noexcept {
+    return tracks_[s].hidden_last_step && !tracks_[1 - s].hidden_last_step && nearer_other(s, j);
+  };
+  double best = 0.0;  // both without a detection
   for (std::size_t j = begin; j < end; ++j) {
-    if (la && ok[0][j] && cost[0][j] + miss[1] < best) {
-      best = cost[0][j] + miss[1];
+    if (la && ok[0][j] && !nearer_other(0, j) && cost[0][j] < best) {
+      best = cost[0][j];
       match_ = {static_cast<int>(j), -1};
     }
-    if (ra && ok[1][j] && cost[1][j] + miss[0] < best) {
-      best = cost[1][j] + miss[0];
+    if (ra && ok[1][j] && !nearer_other(1, j) && cost[1][j] < best) {
+      best = cost[1][j];
       match_ = {-1, static_cast<int>(j)};
     }
   }
   if (la && ra) {
     for (std::size_t j = begin; j < end; ++j) {
-      if (!ok[0][j]) continue;
+      if (!ok[0][j] || steals(0, j)) continue;
       for (std::size_t m = begin; m < end; ++m) {
-        if (m == j || !ok[1][m]) continue;
-        if ((candidates_[j].centre - candidates_[m].centre).norm() > k.max_leg_separation) continue;
+        if (m == j || !ok[1][m] || steals(1, m)) continue;
+        // Two legs: not farther apart than one person's, not overlapping.
+        const double sep = (candidates_[j].centre - candidates_[m].centre).norm();
+        if (sep > k.max_leg_separation || sep < 1.4 * config_.legs.radius) continue;
         const double c = cost[0][j] + cost[1][m];
         if (c < best) {
           best = c;

@@ -44,6 +44,7 @@ LegTrackerConfig parse_leg_tracker_config(const ConfigNode& node) {
   k.fit_sigma = t.get<double>("fit_sigma");
   k.initial_velocity_sigma = t.get<double>("initial_velocity_sigma");
   k.gate_chi2 = t.get<double>("gate_chi2");
+  k.gate_sigma_floor = t.get<double>("gate_sigma_floor");
   k.gate_distance = t.get<double>("gate_distance");
   k.guided_margin = t.get<double>("guided_margin");
   k.guided_min_points = t.get<int>("guided_min_points");
@@ -105,6 +106,7 @@ void validate(const LegTrackerConfig& c, const std::string& source) {
   v.in_range("tracker.tracking.fit_sigma", k.fit_sigma, 1e-4, 0.5);
   v.in_range("tracker.tracking.initial_velocity_sigma", k.initial_velocity_sigma, 0.01, 100.0);
   v.in_range("tracker.tracking.gate_chi2", k.gate_chi2, 1.0, 1000.0);
+  v.in_range("tracker.tracking.gate_sigma_floor", k.gate_sigma_floor, 0.0, 1.0);
   v.in_range("tracker.tracking.gate_distance", k.gate_distance, 0.01, 5.0);
   v.in_range("tracker.tracking.guided_margin", k.guided_margin, 0.0, 0.5);
   v.in_range("tracker.tracking.guided_min_points", k.guided_min_points, 3, 1000);

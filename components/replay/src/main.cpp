@@ -166,8 +166,9 @@ int regression(const Options& o, const ReplayConfig& cfg) {
       spdlog::info("coach core: configuration {}, mode {}", source, coach::mode_name(c.mode));
       cores.push_back(std::make_unique<CoachRegressionCore>(c, cfg.regression.student));
     } else if (n == "admittance") {
-      throw std::runtime_error("the admittance core is not built into this dtr-replay (components/admittance "
-                               "has no core library yet); run --cores coach");
+      throw std::runtime_error("the admittance core is not wired into dtr-replay yet (it needs the "
+                               "message-level node logic of dtr-admittance, as the coach has CoachNode); "
+                               "run --cores coach");
     } else {
       throw std::runtime_error("unknown core '" + n + "'; known: coach, admittance");
     }

@@ -41,7 +41,19 @@ struct Shared {
   coach::CoachConfig coach;
   std::unique_ptr<RobotModel> model;
   figure_db::FigureDatabase figures;
+  double servo_cycle_hz = 250.0;
+  double ft_cutoff_hz = 50.0;
 };
+
+FastLessonSetup base_setup(const Shared& s) {
+  FastLessonSetup setup;
+  setup.admittance = s.admittance;
+  setup.coach = s.coach;
+  setup.physics = s.sim.physics;
+  setup.servo_cycle_hz = s.servo_cycle_hz;
+  setup.ft_cutoff_hz = s.ft_cutoff_hz;
+  return setup;
+}
 
 Shared load_shared(const ExperimentOptions& o) {
   Shared s;
@@ -53,6 +65,13 @@ Shared load_shared(const ExperimentOptions& o) {
                                                                  : o.coach_config);
   s.model = std::make_unique<RobotModel>(RobotModel::load(s.admittance.urdf));
   s.figures = figure_db::FigureDatabase::load_directory(s.admittance.figures_dir);
+  // The two device parameters the runner models (experiment_runner.hpp).
+  {
+    const ConfigNode servo = ConfigNode::load_file(default_config_path("joint_servo.yaml"));
+    s.servo_cycle_hz = servo.get<double>("cycle_hz");
+    const ConfigNode ft = ConfigNode::load_file(default_config_path("ft_sensor.yaml"));
+    s.ft_cutoff_hz = ft.child("filter").get<double>("cutoff_hz");
+  }
   return s;
 }
 
@@ -129,12 +148,9 @@ void write_figures_csv(const fs::path& file, const std::string& group, const std
 
 int fig7(const ExperimentOptions& o) {
   Shared s = load_shared(o);
-  FastLessonSetup setup;
-  setup.admittance = s.admittance;
+  FastLessonSetup setup = base_setup(s);
   setup.plan = plan_of(5, o.student, {msg::FIG_FORWARD});
-  setup.coach = s.coach;
   setup.mode = coach::CoachMode::pt;
-  setup.physics = s.sim.physics;
   setup.student = StudentProfile::load_file(student_profile_path(o.student));
   // The stop test of the protocol (stage 4) comes after the students saw the figures: they
   // know them well; here the student's model is the figures themselves.
@@ -248,12 +264,9 @@ int fig8(const ExperimentOptions& o) {
       for (std::size_t j; (j = next.fetch_add(1)) < jobs.size();) {
         try {
           const StudentType& ty = types[jobs[j].type];
-          FastLessonSetup setup;
-          setup.admittance = s.admittance;
+          FastLessonSetup setup = base_setup(s);
           setup.plan = plan_of(figures, ty.name);
-          setup.coach = s.coach;
           setup.mode = jobs[j].mode;
-          setup.physics = s.sim.physics;
           setup.physics.seed = ty.seed;
           setup.student = ty.profile;
           setup.memory = prior_memory(s.figures, 30.0, student_radius(s, ty.profile), ty.knowledge, ty.lag_s);
@@ -321,12 +334,10 @@ int fig8(const ExperimentOptions& o) {
 
 int lesson(const ExperimentOptions& o) {
   Shared s = load_shared(o);
-  FastLessonSetup setup;
-  setup.admittance = s.admittance;
+  FastLessonSetup setup = base_setup(s);
   setup.plan = plan_of(static_cast<std::size_t>(o.figures), o.student);
-  setup.coach = s.coach;
   setup.mode = o.mode == "constant" ? coach::CoachMode::constant : coach::CoachMode::pt;
-  setup.physics = s.sim.physics;
+  if (!o.scenario.empty() && o.scenario != "none") setup.scenario = Scenario::load_file(o.scenario);
   setup.student = StudentProfile::load_file(student_profile_path(o.student));
   setup.score_nominal = o.score == "nominal";
   const FastLessonResult r = run_fast_lesson(*s.model, s.figures, setup);
@@ -364,6 +375,7 @@ CLI::App* add_experiment_command(CLI::App& app, ExperimentOptions& o) {
   e->add_option("--figures", o.figures, "lesson: figures")->capture_default_str();
   e->add_option("--mode", o.mode, "lesson: pt or constant")->check(CLI::IsMember({"pt", "constant"}));
   e->add_option("--seed", o.seed, "Seed (default: the configuration's)");
+  e->add_option("--scenario", o.scenario, "lesson: a scenario file (e.g. config/scenarios/lesson.yaml)");
   e->add_option("--score", o.score,
                  "What the coach scores X' against: scaled (the controller's time-scaled Xd', as over "
                  "DDS) or nominal (the figure's Xd'* on the clock, the paper without time scaling)")

@@ -21,6 +21,7 @@ struct ExperimentOptions {
   std::string student = "ana";    // lesson / fig7
   int figures = 12;               // lesson
   std::string mode = "pt";        // lesson
+  std::string scenario;           // lesson
   bool plot = true;
   std::string score = "scaled";   // scaled | nominal (experiment_runner.hpp)
 };

@@ -10,6 +10,7 @@
 #include "dtr/admittance/admittance_core.hpp"
 #include "dtr/coach/coach.hpp"
 #include "dtr/common/message_validation.hpp"
+#include "dtr/ft_sensor/low_pass_filter.hpp"
 #include "dtr/sim/world.hpp"
 
 namespace dtr::sim {
@@ -46,6 +47,12 @@ FastLessonResult run_fast_lesson(const RobotModel& model, const figure_db::Figur
   const double max_s = s.max_lesson_s > 0.0 ? s.max_lesson_s : 3.0 * planned_s + 30.0;
 
   FastLessonResult r;
+  dtr::ft::LowPassFilter ft_filter = s.ft_cutoff_hz > 0.0 ? dtr::ft::LowPassFilter(s.ft_cutoff_hz, 1.0 / dt)
+                                                          : dtr::ft::LowPassFilter();
+  bool ft_filter_started = false;
+  const std::uint64_t servo_every =
+      s.servo_cycle_hz > 0.0 ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(1.0 / (s.servo_cycle_hz * dt)))) : 1;
+  std::array<double, 7> drive_target{};
   admittance::CoreInputs in;
   admittance::CoreOutputs out;
   DriveCommand cmd;
@@ -74,18 +81,28 @@ FastLessonResult run_fast_lesson(const RobotModel& model, const figure_db::Figur
       const Eigen::Vector3d f(fx, fy, 0.0);
       const Eigen::Vector3d c(w.contact_point_base[0], w.contact_point_base[1], w.contact_point_base[2]);
       const Eigen::Vector3d tq = c.cross(f) + Eigen::Vector3d(0.0, 0.0, mz);
+      dtr::ft::Wrench6 raw;
+      raw << sign * f, sign * tq;
+      if (!ft_filter_started) {
+        ft_filter.reset(raw);
+        ft_filter_started = true;
+      }
+      const dtr::ft::Wrench6 filtered = ft_filter.enabled() ? ft_filter.step(raw) : raw;
       for (int i = 0; i < 3; ++i) {
-        in.wrench.force[static_cast<std::size_t>(i)] = sign * f(i);
-        in.wrench.torque[static_cast<std::size_t>(i)] = sign * tq(i);
+        in.wrench.force[static_cast<std::size_t>(i)] = filtered(i);
+        in.wrench.torque[static_cast<std::size_t>(i)] = filtered(3 + i);
       }
     }
-    in.joints.present = true;
-    in.joints.stamp_ns = t_ns;
-    for (std::size_t i = 0; i < 7; ++i) {
-      in.joints.position[i] = w.joint_position[i];
-      in.joints.velocity[i] = w.joint_velocity[i];
-      const bool faulted = ((w.faults.drive_fault_mask >> i) & 1u) != 0;
-      in.joints.drive_state[i] = faulted ? msg::DRIVE_FAULT : msg::DRIVE_OPERATION_ENABLED;
+    const bool sync = (k % servo_every) == 0;
+    if (sync) {  // the servo's cycle: TPDOs after SYNC -> dtr/joints/state
+      in.joints.present = true;
+      in.joints.stamp_ns = t_ns;
+      for (std::size_t i = 0; i < 7; ++i) {
+        in.joints.position[i] = w.joint_position[i];
+        in.joints.velocity[i] = w.joint_velocity[i];
+        const bool faulted = ((w.faults.drive_fault_mask >> i) & 1u) != 0;
+        in.joints.drive_state[i] = faulted ? msg::DRIVE_FAULT : msg::DRIVE_OPERATION_ENABLED;
+      }
     }
     in.legs.fresh = (k % legs_every) == 0;
     if (in.legs.fresh) {
@@ -113,7 +130,10 @@ FastLessonResult run_fast_lesson(const RobotModel& model, const figure_db::Figur
     in.gains.fresh = false;
 
     // ---- the controller's outputs
-    for (std::size_t i = 0; i < 7; ++i) cmd.velocity[i] = out.stop_flag ? 0.0 : out.drive_velocity[i];
+    // The servo's cycle: the latest command goes out as RPDOs before the next SYNC.
+    if (sync)
+      for (std::size_t i = 0; i < 7; ++i) drive_target[i] = out.stop_flag ? 0.0 : out.drive_velocity[i];
+    for (std::size_t i = 0; i < 7; ++i) cmd.velocity[i] = drive_target[i];
     if (out.publish_stop && out.stop_active) {
       ++r.stop_requests;
       r.last_stop = std::string(stop_reason_name(out.stop_reason)) + ": " + out.stop_detail.data();

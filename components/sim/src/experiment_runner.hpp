@@ -48,6 +48,12 @@ struct FastLessonSetup {
   // figure's nominal Xd'* from the database on the clock (the paper's eq. 4 without time
   // scaling: a slowed figure counts as error).
   bool score_nominal = false;
+  // The devices between the cores, as in the real-time lesson: the servo's SYNC cycle (drive
+  // targets latched and joint states sampled at this rate, config/joint_servo.yaml cycle_hz;
+  // 0 = every step) and the F/T reader's low-pass (config/ft_sensor.yaml filter.cutoff_hz;
+  // 0 = none).
+  double servo_cycle_hz = 250.0;
+  double ft_cutoff_hz = 50.0;
 };
 
 struct FigureRow {

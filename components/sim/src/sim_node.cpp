@@ -205,6 +205,10 @@ class SimNode final : public Component {
       std::int64_t due = (now - base_ns) / dt_ns;
       if (static_cast<std::int64_t>(k) + 20 < due && (due - static_cast<std::int64_t>(k)) * dt_ns > warn_ns) {
         ++overruns;
+        if (overruns <= 20)
+          spdlog::warn("fell {:.1f} ms behind real time at sim time {:.3f} s (the process did not run): "
+                       "resynchronised, the devices were silent meanwhile",
+                       static_cast<double>((due - static_cast<std::int64_t>(k)) * dt_ns) * 1e-6, world_->time());
         base_ns = now - static_cast<std::int64_t>(k) * dt_ns;
         due = static_cast<std::int64_t>(k) + 1;
       }
@@ -234,8 +238,11 @@ class SimNode final : public Component {
       if (o_.duration_s > 0.0 && world_->time() >= o_.duration_s) break;
       if (lesson_ended_ && o_.exit_on_lesson_end) break;
     }
-    spdlog::info("{} steps, {:.1f} s simulated, {} resyncs, {} figures heard", k, world_->time(),
-                 overruns, world_->partner().figure_count());
+    const LoopStatistics ls = loop.statistics();
+    spdlog::info("{} steps, {:.1f} s simulated, {} resyncs, {} figures heard; wake-ups: mean period "
+                 "{:.3f} ms, max lateness {:.1f} ms, {} overruns",
+                 k, world_->time(), overruns, world_->partner().figure_count(), ls.mean_period_s * 1e3,
+                 ls.max_lateness_s * 1e3, ls.overruns);
     return 0;
   }
 

@@ -17,8 +17,9 @@ namespace dtr::admittance {
 // velocity: eq. 1 integrated for Xc', CiA 402 CSV targets (default);
 // torque: eq. 3, CST targets through J^T (the door kept open, SYSTEM.md section 4).
 enum class ControlMode { velocity, torque };
-// Sign of dtr/ft/wrench: robot_on_partner = the wrench the robot applies to the partner
-// (Fi of eq. 1 directly, SYSTEM.md's reading); partner_on_robot = its reaction (negated).
+// Sign of dtr/ft/wrench: partner_on_robot = the ATI convention dtr-ft-sensor publishes (the
+// wrench the partner applies to the robot; negated into Fi, the configured default);
+// robot_on_partner = Fi of eq. 1 directly (SYSTEM.md's reading of Fi).
 enum class WrenchSign { robot_on_partner, partner_on_robot };
 
 const char* mode_name(ControlMode m) noexcept;
@@ -91,7 +92,7 @@ struct AdmittanceConfig {
   ControlMode mode = ControlMode::velocity;
   double rate_hz = 1000.0;
   double max_dt_s = 0.005;  // a longer step is integrated as this long (and counted)
-  WrenchSign wrench_sign = WrenchSign::robot_on_partner;
+  WrenchSign wrench_sign = WrenchSign::partner_on_robot;
   std::array<AxisConfig, kAxes> axes{};
   GainRateConfig gain_rate;
   SafetyConfig safety;

@@ -26,6 +26,8 @@
 //           ends_deployment: false        # optional: its exit ends the deployment
 //           optional: false               # optional: a missing executable is skipped
 //           stop_timeout_s: 5             # optional: SIGINT, then SIGKILL after this
+//           realtime_priority: 0          # optional: 1..99 = SCHED_FIFO at that priority
+//           nice: 0                       # optional: -20..19
 #include <map>
 #include <string>
 #include <vector>
@@ -53,6 +55,8 @@ struct ProcessSpec {
   bool ends_deployment = false;
   bool optional = false;
   double stop_timeout_s = 5.0;
+  int realtime_priority = 0;   // 1..99: SCHED_FIFO (refused without the right: a warning, normal scheduling)
+  int nice = 0;
 };
 
 struct Deployment {

@@ -32,17 +32,18 @@ struct LegModelConfig {
 };
 
 struct TrackingConfig {
-  double acceleration_sigma = 8.0;       // m/s^2/sqrt(Hz): white-noise acceleration of a leg at rest...
+  double acceleration_sigma = 1.5;       // m/s^2/sqrt(Hz): white-noise acceleration of a leg at rest...
   double acceleration_sigma_per_speed = 0.0;  // ...plus this per m/s of its speed (a swinging leg accelerates)
   double measurement_sigma = 0.0015;     // m, floor of a detection's position noise (from the arc's width)
   double fit_sigma = 0.006;              // m, noise of a detection from a circle fit (a partly hidden leg)
   double initial_velocity_sigma = 1.0;   // m/s
-  double gate_chi2 = 16.0;               // squared Mahalanobis gate (2 dof)
+  double gate_chi2 = 16.0;               // squared Mahalanobis gate (2 dof)...
+  double gate_sigma_floor = 0.02;        // m, ...of an innovation covariance of at least this
   double gate_distance = 0.30;           // m, Euclidean gate as well
   double guided_margin = 0.04;           // m: points within radius + margin of a hidden leg's prediction...
   int guided_min_points = 5;             // ...refit it when there are this many
   double guided_sigma = 0.012;           // m, noise of such a guided fit
-  double occluded_velocity_decay_s = 0.3;  // s: a hidden leg's velocity decays (it stands)
+  double occluded_velocity_decay_s = 0.15; // s: a hidden leg's velocity decays (it stands)
   double max_occluded_s = 1.0;           // s: a leg hidden behind something longer is lost
   double max_missing_s = 0.25;           // s: a leg in plain view but not seen longer is lost
   double max_position_sigma = 0.20;      // m: a track this uncertain is lost

@@ -1,0 +1,196 @@
+// The tracker's building blocks: the dance-area polygon, the constant-velocity Kalman filter,
+// the circle fits, the scan projection into the base frame.
+#include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "dtr/leg_tracker/circle_fit.hpp"
+#include "dtr/leg_tracker/leg_kalman.hpp"
+#include "dtr/leg_tracker/polygon.hpp"
+#include "dtr/leg_tracker/scan_projector.hpp"
+
+namespace dtr::leg_tracker {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+TEST(Polygon, ContainsAndRejects) {
+  const Polygon square({{0.32, -1.0}, {1.6, -1.0}, {1.6, 1.0}, {0.32, 1.0}});
+  EXPECT_TRUE(square.contains({0.6, 0.0}));
+  EXPECT_TRUE(square.contains({1.5, -0.9}));
+  EXPECT_FALSE(square.contains({0.2, 0.0}));
+  EXPECT_FALSE(square.contains({1.7, 0.0}));
+  EXPECT_FALSE(square.contains({0.6, 1.2}));
+  // A concave "U": the notch is outside.
+  const Polygon u({{0, 0}, {3, 0}, {3, 3}, {2, 3}, {2, 1}, {1, 1}, {1, 3}, {0, 3}});
+  EXPECT_TRUE(u.contains({0.5, 2.5}));
+  EXPECT_FALSE(u.contains({1.5, 2.0}));
+  EXPECT_TRUE(u.contains({1.5, 0.5}));
+}
+
+TEST(Polygon, Simplicity) {
+  EXPECT_TRUE(Polygon::is_simple({{0, 0}, {1, 0}, {0, 1}}));
+  EXPECT_FALSE(Polygon::is_simple({{0, 0}, {1, 0}}));
+  EXPECT_FALSE(Polygon::is_simple({{0, 0}, {1, 1}, {1, 0}, {0, 1}}));  // a bow tie
+  EXPECT_FALSE(Polygon::is_simple({{0, 0}, {1, 0}, {2, 0}}));          // no area
+  EXPECT_FALSE(Polygon::is_simple({{0, 0}, {1, 0}, {0, std::nan("")}}));
+}
+
+TEST(LegKalman, ConvergesOnAConstantVelocity) {
+  LegKalman kf;
+  kf.reset({0.0, 0.0}, 0.01, 1.0);
+  std::mt19937 rng(1);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  const double dt = 0.0125;
+  for (int i = 1; i <= 200; ++i) {
+    kf.predict(dt, 1.5);
+    const double t = i * dt;
+    kf.update({0.4 * t + noise(rng), -0.2 * t + noise(rng)}, 0.002);
+  }
+  EXPECT_NEAR(kf.velocity().x(), 0.4, 0.03);
+  EXPECT_NEAR(kf.velocity().y(), -0.2, 0.03);
+  EXPECT_NEAR(kf.position().x(), 0.4 * 200 * dt, 0.003);
+  const auto P = kf.covariance();
+  EXPECT_TRUE((P - P.transpose()).cwiseAbs().maxCoeff() < 1e-15);
+  EXPECT_GT(P.eigenvalues().real().minCoeff(), 0.0);
+}
+
+TEST(LegKalman, PredictionGrowsTheCovarianceAndDecaysTheVelocity) {
+  LegKalman kf;
+  kf.reset({1.0, 0.0}, 0.005, 0.5);
+  kf.update({1.0, 0.0}, 0.005);
+  double sigma = kf.position_sigma();
+  for (int i = 0; i < 10; ++i) {
+    kf.predict(0.025, 1.5);
+    EXPECT_GT(kf.position_sigma(), sigma);
+    sigma = kf.position_sigma();
+  }
+  LegKalman a, b;
+  a.reset({0, 0}, 0.01, 0.1);
+  b.reset({0, 0}, 0.01, 0.1);
+  for (int i = 1; i <= 20; ++i) {
+    a.update({0.01 * i, 0}, 0.001);
+    b.update({0.01 * i, 0}, 0.001);
+    a.predict(0.0125, 1.5);
+    b.predict(0.0125, 1.5);
+  }
+  const double v = a.velocity().x();
+  a.predict(0.1, 1.5, 1.0);
+  b.predict(0.1, 1.5, std::exp(-0.1 / 0.15));
+  EXPECT_NEAR(a.velocity().x(), v, 1e-12);
+  EXPECT_NEAR(b.velocity().x(), v * std::exp(-0.1 / 0.15), 1e-9);
+  EXPECT_LT(b.position().x(), a.position().x());
+  // dt <= 0: nothing happens.
+  const auto before = a.state();
+  a.predict(0.0, 1.5);
+  a.predict(-1.0, 1.5);
+  EXPECT_EQ(a.state(), before);
+}
+
+TEST(LegKalman, MahalanobisDistance) {
+  LegKalman kf;
+  kf.reset({0, 0}, 0.03, 1.0);  // position variance 9e-4
+  double ld = 0.0;
+  const double d2 = kf.mahalanobis2({0.05, 0.0}, 0.04, &ld);  // S = (9 + 16) e-4
+  EXPECT_NEAR(d2, 0.0025 / 0.0025, 1e-9);
+  EXPECT_NEAR(ld, std::log(0.0025 * 0.0025), 1e-9);
+}
+
+std::vector<Eigen::Vector2d> arc(const Eigen::Vector2d& c, double r, const Eigen::Vector2d& sensor,
+                                 int n, double noise, std::mt19937& rng, std::vector<double>* ranges) {
+  // Points where rays from `sensor` hit the circle, over its visible silhouette.
+  std::normal_distribution<double> g(0.0, noise);
+  const Eigen::Vector2d v = c - sensor;
+  const double d = v.norm(), half = std::asin(r / d) * 0.98, base = std::atan2(v.y(), v.x());
+  std::vector<Eigen::Vector2d> pts;
+  for (int i = 0; i < n; ++i) {
+    const double a = base - half + 2 * half * i / (n - 1);
+    const Eigen::Vector2d dir(std::cos(a), std::sin(a));
+    const double b = dir.dot(v), q = r * r - d * d + b * b;
+    const double t = b - std::sqrt(std::max(0.0, q)) + g(rng);
+    pts.push_back(sensor + t * dir);
+    if (ranges) ranges->push_back(t);
+  }
+  return pts;
+}
+
+TEST(CircleFit, RecoversAnExactArc) {
+  std::mt19937 rng(2);
+  const Eigen::Vector2d c(0.6, 0.1), s(0.24, 0.17);
+  const auto pts = arc(c, 0.05, s, 60, 0.0, rng, nullptr);
+  const CircleFit f = fit_circle(pts.data(), pts.size(), c + Eigen::Vector2d(-0.02, 0.01), 0.05, 0.01, 0.01);
+  ASSERT_TRUE(f.ok);
+  EXPECT_LT((f.centre - c).norm(), 1e-6);
+  EXPECT_NEAR(f.radius, 0.05, 1e-6);
+  EXPECT_LT(f.rms, 1e-7);
+}
+
+TEST(CircleFit, TheRangeSpaceFitIsUnbiasedWhereTheGeometricOneIsNot) {
+  std::mt19937 rng(3);
+  const Eigen::Vector2d c(0.6, 0.1), s(0.24, 0.17);
+  Eigen::Vector2d bias_geo = Eigen::Vector2d::Zero(), bias_ray = Eigen::Vector2d::Zero();
+  const int trials = 400;
+  for (int i = 0; i < trials; ++i) {
+    std::vector<double> ranges;
+    const auto pts = arc(c, 0.05, s, 50, 0.01, rng, &ranges);
+    const CircleFit g = fit_circle(pts.data(), pts.size(), c, 0.05, 0.01, 1.0);
+    const CircleFit r = fit_circle_rays(pts.data(), ranges.data(), pts.size(), s, c, 0.05, 0.05,
+                                        0.01, 1.0, 0.03);
+    ASSERT_TRUE(g.ok && r.ok);
+    bias_geo += g.centre - c;
+    bias_ray += r.centre - c;
+  }
+  bias_geo /= trials;
+  bias_ray /= trials;
+  EXPECT_GT(bias_geo.norm(), 0.003);  // the free geometric fit comes out near the sensor
+  EXPECT_LT(bias_ray.norm(), 0.0015);
+}
+
+TEST(CircleFit, LineResidual) {
+  std::vector<Eigen::Vector2d> line;
+  for (int i = 0; i < 20; ++i) line.emplace_back(0.1 * i, 0.5 + 0.02 * i);
+  EXPECT_LT(line_fit_rms(line.data(), line.size()), 1e-12);
+  std::vector<Eigen::Vector2d> pts = {{0, 0}, {1, 0}, {0.5, 0.1}};
+  EXPECT_GT(line_fit_rms(pts.data(), pts.size()), 0.01);
+}
+
+TEST(ScanProjector, MapsRangesThroughTheMountPose) {
+  const MountPose m{0.24, 0.17, 20.0 * kPi / 180.0};
+  ScanProjector p({m}, Polygon({{0.0, -2.0}, {2.0, -2.0}, {2.0, 2.0}, {0.0, 2.0}}), 3.0, 5);
+  const float nan = std::nanf("");
+  const float ranges[5] = {0.5f, nan, 0.01f, 5.0f, 1.0f};
+  ScanInput s;
+  s.angle_min = -0.1;
+  s.angle_increment = 0.05;
+  s.range_min = 0.02;
+  s.range_max = 30.0;
+  s.ranges = ranges;
+  s.count = 5;
+  ScanPoint out[5];
+  ASSERT_EQ(p.project(s, out, 5), 2u);  // NaN, below range_min, beyond max_range dropped
+  const double a0 = m.yaw - 0.1, a4 = m.yaw - 0.1 + 4 * 0.05;
+  EXPECT_NEAR(out[0].p.x(), 0.24 + 0.5 * std::cos(a0), 1e-6);
+  EXPECT_NEAR(out[0].p.y(), 0.17 + 0.5 * std::sin(a0), 1e-6);
+  EXPECT_EQ(out[0].index, 0);
+  EXPECT_EQ(out[1].index, 4);
+  EXPECT_NEAR(out[1].p.x(), 0.24 + std::cos(a4), 1e-6);
+  EXPECT_NEAR(out[1].range, 1.0, 1e-6);
+  // Outside the dance area: dropped.
+  ScanProjector q({m}, Polygon({{0.0, -0.1}, {0.5, -0.1}, {0.5, 0.1}, {0.0, 0.1}}), 3.0, 5);
+  EXPECT_EQ(q.project(s, out, 5), 0u);
+  // A sensor index it does not know, or too many steps: nothing.
+  s.sensor = 3;
+  EXPECT_EQ(p.project(s, out, 5), 0u);
+}
+
+TEST(MountPose, RoundTrip) {
+  const MountPose m{0.24, -0.17, -0.35};
+  const Eigen::Vector2d p(0.7, 0.05);
+  EXPECT_LT((m.to_base(m.to_sensor(p)) - p).norm(), 1e-12);
+}
+
+}  // namespace
+}  // namespace dtr::leg_tracker

@@ -1,0 +1,328 @@
+// The tracker core on synthetic scans (ray-cast by dtr::sim_lrf from the URDF mount poses):
+// acquisition, crossing legs, a leg hidden for several scans, a wall beside the partner, a
+// partner stepping out of range, sensor noise, lost sensors; determinism and no allocation.
+#include "dtr/leg_tracker/leg_tracker.hpp"
+#include "dtr/leg_tracker/node_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "dtr/testing/malloc_counter.hpp"
+#include "synthetic_rig.hpp"
+
+namespace dtr::leg_tracker {
+namespace {
+
+using testing::legs_at;
+using testing::noiseless;
+using testing::SyntheticRig;
+using testing::ust_noise;
+
+LegTrackerConfig config() {
+  const ConfigNode root = ConfigNode::load_file(std::string(DTR_CONFIG_DIR) + "/leg_tracker.yaml");
+  return parse_node_config(root).tracker;
+}
+
+const Eigen::Vector2d kLeft(0.60, -0.08), kRight(0.60, 0.08);
+
+TEST(LegTracker, AcquiresAStandingPartnerLeftLegOnTheRobotsRight) {
+  SyntheticRig rig(noiseless());
+  LegTracker tracker(config(), rig.mounts());
+  const LegTrackerOutput* o = nullptr;
+  for (std::size_t k = 0; k < 20; ++k) o = &rig.step(tracker, k, [](double) { return legs_at(kLeft, kRight); });
+  EXPECT_EQ(o->status, TrackerStatus::kTracking) << o->reason;
+  EXPECT_STREQ(o->reason, "");
+  EXPECT_LT((o->left.position - kLeft).norm(), 0.003);
+  EXPECT_LT((o->right.position - kRight).norm(), 0.003);
+  EXPECT_LT(o->left.velocity.norm(), 0.02);
+  EXPECT_GT(o->left.confidence, 0.9);
+  EXPECT_GT(o->confidence, 0.9);
+  EXPECT_LT((o->partner_position - Eigen::Vector2d(0.6, 0.0)).norm(), 0.003);
+  EXPECT_TRUE(o->left.visible());
+  EXPECT_EQ(o->track_losses, 0u);
+  EXPECT_EQ(o->acquisitions, 2u);
+  EXPECT_GT(o->left.covariance(0, 0), 0.0);
+  EXPECT_LT(o->left.covariance(0, 0), 1e-4);
+}
+
+TEST(LegTracker, SearchesWithAReasonUntilAPartnerComes) {
+  SyntheticRig rig(noiseless());
+  LegTracker tracker(config(), rig.mounts());
+  sim_lrf::LegPair none = legs_at(kLeft, kRight);
+  none.left_present = none.right_present = false;
+  const LegTrackerOutput* o = nullptr;
+  for (std::size_t k = 0; k < 5; ++k) o = &rig.step(tracker, k, [&](double) { return none; });
+  EXPECT_EQ(o->status, TrackerStatus::kSearching);
+  EXPECT_EQ(o->confidence, 0.0);
+  EXPECT_NE(std::string(o->reason).find("searching"), std::string::npos) << o->reason;
+  for (std::size_t k = 5; k < 15; ++k) o = &rig.step(tracker, k, [](double) { return legs_at(kLeft, kRight); });
+  EXPECT_EQ(o->status, TrackerStatus::kTracking);
+}
+
+TEST(LegTracker, TheLeftLegSideIsConfigurable) {
+  LegTrackerConfig c = config();
+  c.tracking.left_negative_y = false;
+  SyntheticRig rig(noiseless());
+  LegTracker tracker(c, rig.mounts());
+  const LegTrackerOutput* o = nullptr;
+  for (std::size_t k = 0; k < 5; ++k) o = &rig.step(tracker, k, [](double) { return legs_at(kLeft, kRight); });
+  EXPECT_LT((o->left.position - kRight).norm(), 0.005);
+}
+
+// One laser (the left one): the moving left leg passes right behind the standing right leg
+// (hidden for several scans) and ends on the far side of it: the legs have crossed.
+struct Crossing {
+  Eigen::Vector2d right{0.55, 0.0};
+  sim_lrf::LegPair operator()(double t) const {
+    const double y = std::clamp(-0.35 + 0.5 * (t - 0.3), -0.35, 0.15);  // 0.5 m/s from t = 0.3 s
+    return legs_at({0.80, y}, right);
+  }
+};
+
+void expect_crossing_tracked(double noise_sigma) {
+  SyntheticRig rig(noise_sigma > 0 ? ust_noise(noise_sigma) : noiseless(), {"lrf_left_link"});
+  LegTracker tracker(config(), rig.mounts());
+  const Crossing truth;
+  int hidden_steps = 0, predicted_steps = 0;
+  double max_err = 0.0;
+  for (std::size_t k = 0; k < 70; ++k) {
+    const LegTrackerOutput& o = rig.step(tracker, k, truth);
+    const double t = static_cast<double>(o.stamp_ns) * 1e-9;
+    const sim_lrf::LegPair g = truth(t);
+    if (k < 4) continue;
+    ASSERT_TRUE(o.left.active() && o.right.active()) << "step " << k << ": " << o.reason;
+    const double el = (o.left.position - g.left).norm(), er = (o.right.position - g.right).norm();
+    // Identity: each track nearer its own leg than the other one.
+    ASSERT_LT(el, (o.left.position - g.right).norm()) << "left track on the right leg at step " << k;
+    ASSERT_LT(er, (o.right.position - g.left).norm()) << "right track on the left leg at step " << k;
+    max_err = std::max(max_err, std::max(el, er));
+    if (rig.left_rays() < 3) ++hidden_steps;
+    if (!o.left.visible()) ++predicted_steps;
+  }
+  EXPECT_GE(hidden_steps, 4) << "the scenario must hide the left leg for several scans";
+  EXPECT_GE(predicted_steps, 3);
+  EXPECT_LT(max_err, 0.10);
+  const LegTrackerOutput& o = tracker.output();
+  EXPECT_GT(o.left.position.y(), o.right.position.y()) << "crossed: left now beside the right leg";
+  EXPECT_LT((o.left.position - Eigen::Vector2d(0.80, 0.15)).norm(), 0.02);
+  EXPECT_EQ(o.track_losses, 0u);
+}
+
+TEST(LegTracker, CrossingLegsKeepTheirIdentities) { expect_crossing_tracked(0.0); }
+TEST(LegTracker, CrossingLegsKeepTheirIdentitiesWithNoise) { expect_crossing_tracked(0.005); }
+
+TEST(LegTracker, AHiddenLegIsPredictedWithGrowingCovarianceThenRecovered) {
+  SyntheticRig rig(noiseless(), {"lrf_left_link"});
+  LegTracker tracker(config(), rig.mounts());
+  // A board (too wide and straight for a leg) between the laser and the left leg for 10 scans.
+  sim_lrf::Scene board;
+  const Eigen::Vector2d sensor(rig.mounts()[0].x, rig.mounts()[0].y);
+  const Eigen::Vector2d dir = (kLeft - sensor).normalized(), side(-dir.y(), dir.x());
+  const Eigen::Vector2d mid = sensor + 0.14 * dir;
+  board.walls.push_back({mid - 0.10 * side, mid + 0.10 * side});
+  const auto legs = [](double) { return legs_at(kLeft, kRight); };
+  for (std::size_t k = 0; k < 20; ++k) rig.step(tracker, k, legs);
+  double last_trace = tracker.output().left.covariance.trace();
+  double last_conf = tracker.output().left.confidence;
+  int hidden = 0;
+  for (std::size_t k = 20; k < 30; ++k) {
+    const LegTrackerOutput& o = rig.step(tracker, k, legs, board);
+    ASSERT_EQ(rig.left_rays(), 0);
+    EXPECT_EQ(o.left.state, LegState::kOccluded) << "step " << k;
+    EXPECT_EQ(o.status, TrackerStatus::kPredicting);
+    EXPECT_GT(o.left.covariance.trace(), last_trace);
+    EXPECT_LT(o.left.confidence, last_conf);
+    EXPECT_NE(std::string(o.reason).find("left leg hidden"), std::string::npos) << o.reason;
+    last_trace = o.left.covariance.trace();
+    last_conf = o.left.confidence;
+    EXPECT_LT((o.left.position - kLeft).norm(), 0.01);
+    EXPECT_TRUE(o.right.visible());
+    ++hidden;
+  }
+  EXPECT_EQ(hidden, 10);
+  EXPECT_GT(last_conf, 0.5);   // hidden 0.25 s: still trusted
+  EXPECT_LT(tracker.output().confidence, 0.98);
+  const LegTrackerOutput* o = nullptr;
+  for (std::size_t k = 30; k < 36; ++k) o = &rig.step(tracker, k, legs);
+  EXPECT_EQ(o->status, TrackerStatus::kTracking);
+  EXPECT_LT((o->left.position - kLeft).norm(), 0.003);
+  EXPECT_EQ(o->track_losses, 0u);
+}
+
+TEST(LegTracker, ALegHiddenTooLongIsDroppedWithAReason) {
+  SyntheticRig rig(noiseless(), {"lrf_left_link"});
+  LegTracker tracker(config(), rig.mounts());
+  sim_lrf::Scene board;
+  const Eigen::Vector2d sensor(rig.mounts()[0].x, rig.mounts()[0].y);
+  const Eigen::Vector2d dir = (kLeft - sensor).normalized(), side(-dir.y(), dir.x());
+  board.walls.push_back({sensor + 0.14 * dir - 0.10 * side, sensor + 0.14 * dir + 0.10 * side});
+  const auto legs = [](double) { return legs_at(kLeft, kRight); };
+  for (std::size_t k = 0; k < 10; ++k) rig.step(tracker, k, legs);
+  for (std::size_t k = 10; k < 60; ++k) rig.step(tracker, k, legs, board);  // 1.25 s
+  const LegTrackerOutput& o = tracker.output();
+  EXPECT_EQ(o.left.state, LegState::kLost);
+  EXPECT_EQ(o.status, TrackerStatus::kDegraded);
+  EXPECT_EQ(o.confidence, 0.0);
+  EXPECT_EQ(o.track_losses, 1u);
+  EXPECT_NE(std::string(o.reason).find("left leg lost: hidden for"), std::string::npos) << o.reason;
+}
+
+TEST(LegTracker, AWallBesideThePartnerIsNotALeg) {
+  SyntheticRig rig(ust_noise(0.01));
+  LegTracker tracker(config(), rig.mounts());
+  sim_lrf::Scene wall;
+  wall.walls.push_back({Eigen::Vector2d(0.3, -0.20), Eigen::Vector2d(1.5, -0.20)});  // 7 cm from the left leg
+  wall.walls.push_back({Eigen::Vector2d(1.0, -0.6), Eigen::Vector2d(1.0, 0.6)});     // and one behind
+  const auto legs = [](double t) {
+    const double s = 0.08 * std::sin(2 * 3.14159265 * t / 1.5);
+    return legs_at({0.62 + s, -0.08}, {0.62 - s, 0.08});
+  };
+  double sq = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < 120; ++k) {
+    const LegTrackerOutput& o = rig.step(tracker, k, legs, wall);
+    for (std::size_t c = 0; c < tracker.candidate_count(); ++c) {
+      const Eigen::Vector2d p = tracker.candidate(c).centre;
+      const sim_lrf::LegPair g = legs(static_cast<double>(o.stamp_ns) * 1e-9);
+      ASSERT_LT(std::min((p - g.left).norm(), (p - g.right).norm()), 0.05)
+          << "a candidate that is no leg at (" << p.x() << ", " << p.y() << ")";
+    }
+    if (k < 10) continue;
+    ASSERT_EQ(o.status, TrackerStatus::kTracking) << k << ": " << o.reason;
+    const sim_lrf::LegPair g = legs(static_cast<double>(o.stamp_ns) * 1e-9);
+    sq += (o.left.position - g.left).squaredNorm() + (o.right.position - g.right).squaredNorm();
+    n += 2;
+  }
+  EXPECT_LT(std::sqrt(sq / n), 0.01);
+}
+
+TEST(LegTracker, APartnerSteppingOutOfRangeDropsTheTracksWithAReason) {
+  SyntheticRig rig(noiseless());
+  LegTracker tracker(config(), rig.mounts());
+  const auto legs = [](double t) {
+    const double x = 0.6 + std::max(0.0, t - 0.5) * 1.0;  // walks away at 1 m/s after 0.5 s
+    return legs_at({x, -0.08}, {x, 0.08});
+  };
+  bool dropped_with_reason = false;
+  for (std::size_t k = 0; k < 100; ++k) {
+    const LegTrackerOutput& o = rig.step(tracker, k, legs);
+    if (o.track_losses == 2 && std::string(o.reason).find("leg lost") != std::string::npos) {
+      dropped_with_reason = true;
+    }
+  }
+  const LegTrackerOutput& o = tracker.output();
+  EXPECT_TRUE(dropped_with_reason);
+  EXPECT_EQ(o.status, TrackerStatus::kSearching);
+  EXPECT_EQ(o.confidence, 0.0);
+  EXPECT_EQ(o.left.confidence, 0.0);
+  EXPECT_EQ(o.track_losses, 2u);
+  EXPECT_NE(std::string(o.reason).find("left the dance area"), std::string::npos) << o.reason;
+}
+
+TEST(LegTracker, NoisySensorsStillTrackToWithinACentimetre) {
+  SyntheticRig rig(ust_noise(0.01), {"lrf_left_link", "lrf_right_link"}, 7);
+  LegTracker tracker(config(), rig.mounts());
+  const auto legs = [](double t) {
+    const double s = 0.10 * std::sin(2 * 3.14159265 * t / 2.0);
+    return legs_at({0.62 + s, -0.08}, {0.62 - s, 0.08});
+  };
+  double sq = 0.0, vsq = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < 200; ++k) {
+    const LegTrackerOutput& o = rig.step(tracker, k, legs);
+    if (k < 20) continue;
+    const double t = static_cast<double>(o.stamp_ns) * 1e-9;
+    const sim_lrf::LegPair g = legs(t);
+    const double v = 0.10 * 2 * 3.14159265 / 2.0 * std::cos(2 * 3.14159265 * t / 2.0);
+    ASSERT_TRUE(o.left.active() && o.right.active());
+    sq += (o.left.position - g.left).squaredNorm() + (o.right.position - g.right).squaredNorm();
+    vsq += (o.left.velocity - Eigen::Vector2d(v, 0)).squaredNorm() +
+           (o.right.velocity - Eigen::Vector2d(-v, 0)).squaredNorm();
+    n += 2;
+  }
+  EXPECT_LT(std::sqrt(sq / n), 0.01);
+  EXPECT_LT(std::sqrt(vsq / n), 0.15);
+  EXPECT_EQ(tracker.output().track_losses, 0u);
+}
+
+TEST(LegTracker, WithoutScansTheLegsAreLostWithAReason) {
+  SyntheticRig rig(noiseless());
+  LegTracker tracker(config(), rig.mounts());
+  for (std::size_t k = 0; k < 10; ++k) rig.step(tracker, k, [](double) { return legs_at(kLeft, kRight); });
+  std::int64_t t = tracker.output().stamp_ns;
+  const LegTrackerOutput* o = nullptr;
+  for (int i = 0; i < 20; ++i) {
+    t += 25000000;
+    o = &tracker.step(t, nullptr, 0);
+  }
+  EXPECT_EQ(o->status, TrackerStatus::kSearching);
+  EXPECT_EQ(o->confidence, 0.0);
+  EXPECT_NE(std::string(o->reason).find("no laser scans"), std::string::npos) << o->reason;
+}
+
+TEST(LegTracker, StaleScansAreIgnored) {
+  SyntheticRig rig(noiseless());
+  LegTracker tracker(config(), rig.mounts());
+  rig.step(tracker, 0, [](double) { return legs_at(kLeft, kRight); });
+  const std::vector<ScanInput> old = rig.inputs();
+  const LegTrackerOutput& o = tracker.step(old[0].stamp_ns + 1000000000, old.data(), old.size());
+  EXPECT_EQ(o.scans_used, 0u);
+  EXPECT_EQ(o.scans_stale, 2u);
+}
+
+TEST(LegTracker, IsDeterministic) {
+  SyntheticRig a(ust_noise(), {"lrf_left_link", "lrf_right_link"}, 3);
+  SyntheticRig b(ust_noise(), {"lrf_left_link", "lrf_right_link"}, 3);
+  LegTracker ta(config(), a.mounts()), tb(config(), b.mounts());
+  const auto legs = [](double t) { return legs_at({0.6 + 0.1 * std::sin(t), -0.08}, kRight); };
+  for (std::size_t k = 0; k < 60; ++k) {
+    const LegTrackerOutput& oa = a.step(ta, k, legs);
+    const LegTrackerOutput& ob = b.step(tb, k, legs);
+    ASSERT_EQ(oa.stamp_ns, ob.stamp_ns);
+    ASSERT_EQ(oa.left.position, ob.left.position);
+    ASSERT_EQ(oa.right.velocity, ob.right.velocity);
+    ASSERT_EQ(oa.confidence, ob.confidence);
+    ASSERT_STREQ(oa.reason, ob.reason);
+  }
+}
+
+TEST(LegTracker, StepAllocatesNothing) {
+  SyntheticRig rig(ust_noise());
+  LegTracker tracker(config(), rig.mounts());
+  const auto legs = [](double t) { return legs_at({0.6 + 0.1 * std::sin(3 * t), -0.08}, kRight); };
+  for (std::size_t k = 0; k < 20; ++k) rig.step(tracker, k, legs);
+  // Scans made beforehand; only step() is counted.
+  std::vector<std::vector<ScanInput>> scans;
+  std::vector<std::vector<std::vector<float>>> keep;
+  for (std::size_t k = 20; k < 60; ++k) {
+    LegTracker scratch(config(), rig.mounts());
+    rig.step(scratch, k, legs);
+    std::vector<std::vector<float>> r;
+    std::vector<ScanInput> in = rig.inputs();
+    for (ScanInput& s : in) {
+      r.emplace_back(s.ranges, s.ranges + s.count);
+    }
+    keep.push_back(std::move(r));
+    for (std::size_t i = 0; i < in.size(); ++i) in[i].ranges = keep.back()[i].data();
+    scans.push_back(in);
+  }
+  dtr::testing::MallocCounter counter;
+  for (const auto& in : scans) {
+    std::int64_t t = 0;
+    for (const ScanInput& s : in) t = std::max(t, scan_mid_time_ns(s));
+    tracker.step(t, in.data(), in.size());
+  }
+  tracker.step(tracker.output().stamp_ns + 500000000, nullptr, 0);  // losses and reasons too
+  EXPECT_EQ(counter.count(), 0u);
+  EXPECT_EQ(tracker.output().status, TrackerStatus::kSearching);
+}
+
+TEST(LegTracker, RefusesNoSensors) {
+  EXPECT_THROW(LegTracker(config(), {}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dtr::leg_tracker
