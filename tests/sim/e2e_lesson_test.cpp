@@ -49,6 +49,13 @@ double num(const std::map<std::string, std::string>& r, const std::string& k) {
 }
 
 TEST(EndToEnd, ShortLessonOverDds) {
+#if defined(__SANITIZE_ADDRESS__)
+  // Eight real-time processes with 1-25 ms deadlines, each slowed 2-5x by the sanitizer, on
+  // two cores: they miss their deadlines and stop the robot, as they should. Each component's
+  // own tests run under the sanitizer; this lesson runs in the default preset.
+  GTEST_SKIP() << "the end-to-end lesson does not run in a sanitizer build (deadlines of 1-25 ms); "
+                  "it runs in the default preset";
+#endif
   std::vector<std::string> missing;
   for (const char* exe : {"dtr-launch", "dtr-sim", "dtr-ft-sensor", "dtr-joint-servo", "dtr-leg-tracker",
                           "dtr-admittance", "dtr-coach", "dtr-face"}) {
