@@ -67,7 +67,7 @@ tracker:
     occluded_velocity_decay_s: 0.15 # s, a hidden leg's velocity decays (it is standing)
     max_occluded_s: 1.0       # s hidden behind something: then lost
     max_missing_s: 0.25       # s not seen although in view: then lost
-    max_position_sigma: 0.20  # m
+    max_position_sigma: 0.30  # m (a leg hidden for max_occluded_s reaches ~0.20 m: that limit decides)
     max_leg_separation: 0.80  # m between the two legs of one person
     init_min_separation: 0.06 # m, a new pair of legs
     init_max_separation: 0.60

@@ -39,23 +39,54 @@ TEST(Polygon, Simplicity) {
   EXPECT_FALSE(Polygon::is_simple({{0, 0}, {1, 0}, {0, std::nan("")}}));
 }
 
-TEST(LegKalman, ConvergesOnAConstantVelocity) {
+// 200 updates at 80 Hz of a leg moving at (0.4, -0.2) m/s, 2 mm position noise.
+LegKalman track_constant_velocity(double accel_sigma, unsigned seed) {
   LegKalman kf;
   kf.reset({0.0, 0.0}, 0.01, 1.0);
-  std::mt19937 rng(1);
+  std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, 0.002);
   const double dt = 0.0125;
   for (int i = 1; i <= 200; ++i) {
-    kf.predict(dt, 1.5);
+    kf.predict(dt, accel_sigma);
     const double t = i * dt;
     kf.update({0.4 * t + noise(rng), -0.2 * t + noise(rng)}, 0.002);
   }
+  return kf;
+}
+
+TEST(LegKalman, ConvergesOnAConstantVelocity) {
+  // A small process noise (0.05 m/s^2/sqrt(Hz)): the velocity is averaged over many
+  // updates and its steady-state sigma is ~0.015 m/s, so 0.03 is a 2-sigma bound. (With
+  // the tracker's 1.5 m/s^2/sqrt(Hz), made to follow a swinging foot, the filter's own
+  // velocity sigma is ~0.17 m/s: one run says little; see the consistency test below.)
+  const LegKalman kf = track_constant_velocity(0.05, 1);
   EXPECT_NEAR(kf.velocity().x(), 0.4, 0.03);
   EXPECT_NEAR(kf.velocity().y(), -0.2, 0.03);
-  EXPECT_NEAR(kf.position().x(), 0.4 * 200 * dt, 0.003);
+  EXPECT_NEAR(kf.position().x(), 0.4 * 200 * 0.0125, 0.003);
+  EXPECT_LT(std::sqrt(kf.covariance()(2, 2)), 0.03);
   const auto P = kf.covariance();
   EXPECT_TRUE((P - P.transpose()).cwiseAbs().maxCoeff() < 1e-15);
   EXPECT_GT(P.eigenvalues().real().minCoeff(), 0.0);
+}
+
+TEST(LegKalman, ItsCovarianceIsConsistentWithItsErrors) {
+  // With the tracker's process noise: over 300 runs, the RMS velocity and position errors
+  // are not larger than the filter's own sigmas (an overconfident filter fails this), and
+  // the velocity still comes out unbiased.
+  double v2 = 0.0, p2 = 0.0, vsum = 0.0;
+  const int runs = 300;
+  LegKalman kf;
+  for (int r = 1; r <= runs; ++r) {
+    kf = track_constant_velocity(1.5, static_cast<unsigned>(r));
+    const double ev = kf.velocity().x() - 0.4, ep = kf.position().x() - 0.4 * 200 * 0.0125;
+    v2 += ev * ev;
+    p2 += ep * ep;
+    vsum += ev;
+  }
+  const double sv = std::sqrt(kf.covariance()(2, 2)), sp = std::sqrt(kf.covariance()(0, 0));
+  EXPECT_LT(std::sqrt(v2 / runs), 1.1 * sv);
+  EXPECT_LT(std::sqrt(p2 / runs), 1.1 * sp);
+  EXPECT_LT(std::abs(vsum / runs), 3.0 * sv / std::sqrt(static_cast<double>(runs)));
 }
 
 TEST(LegKalman, PredictionGrowsTheCovarianceAndDecaysTheVelocity) {

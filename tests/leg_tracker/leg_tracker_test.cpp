@@ -114,15 +114,31 @@ void expect_crossing_tracked(double noise_sigma) {
 TEST(LegTracker, CrossingLegsKeepTheirIdentities) { expect_crossing_tracked(0.0); }
 TEST(LegTracker, CrossingLegsKeepTheirIdentitiesWithNoise) { expect_crossing_tracked(0.005); }
 
+// A board between the (one, left) laser and the left leg that leaves the right leg in view.
+// Seen from this laser the left leg (0.44 m away) spans +-6.6 deg around its bearing and the
+// right leg (0.37 m) starts 13 deg beside it, so the board covers the bearing -9 .. +9.5 deg,
+// slanted from 0.12 m to 0.33 m from the laser: 22 cm long (wider than a leg, straight), and
+// all of it inside the dance area. (A board square to the ray, 20 cm long at 0.14 m, would
+// span +-35 deg and hide both legs.)
+sim_lrf::Scene board_hiding_the_left_leg(const SyntheticRig& rig) {
+  const Eigen::Vector2d sensor(rig.mounts()[0].x, rig.mounts()[0].y);
+  const Eigen::Vector2d v = kLeft - sensor;
+  const double bearing = std::atan2(v.y(), v.x()), deg = 3.14159265358979 / 180.0;
+  const double toward_right = (kRight - sensor).y() * v.x() - (kRight - sensor).x() * v.y() > 0 ? 1.0 : -1.0;
+  const auto ray = [&](double a, double r) {
+    return Eigen::Vector2d(sensor + r * Eigen::Vector2d(std::cos(a), std::sin(a)));
+  };
+  sim_lrf::Scene board;
+  board.walls.push_back({ray(bearing - toward_right * 9.0 * deg, 0.12),
+                         ray(bearing + toward_right * 9.5 * deg, 0.33)});
+  return board;
+}
+
 TEST(LegTracker, AHiddenLegIsPredictedWithGrowingCovarianceThenRecovered) {
   SyntheticRig rig(noiseless(), {"lrf_left_link"});
   LegTracker tracker(config(), rig.mounts());
   // A board (too wide and straight for a leg) between the laser and the left leg for 10 scans.
-  sim_lrf::Scene board;
-  const Eigen::Vector2d sensor(rig.mounts()[0].x, rig.mounts()[0].y);
-  const Eigen::Vector2d dir = (kLeft - sensor).normalized(), side(-dir.y(), dir.x());
-  const Eigen::Vector2d mid = sensor + 0.14 * dir;
-  board.walls.push_back({mid - 0.10 * side, mid + 0.10 * side});
+  const sim_lrf::Scene board = board_hiding_the_left_leg(rig);
   const auto legs = [](double) { return legs_at(kLeft, kRight); };
   for (std::size_t k = 0; k < 20; ++k) rig.step(tracker, k, legs);
   double last_trace = tracker.output().left.covariance.trace();
@@ -155,10 +171,7 @@ TEST(LegTracker, AHiddenLegIsPredictedWithGrowingCovarianceThenRecovered) {
 TEST(LegTracker, ALegHiddenTooLongIsDroppedWithAReason) {
   SyntheticRig rig(noiseless(), {"lrf_left_link"});
   LegTracker tracker(config(), rig.mounts());
-  sim_lrf::Scene board;
-  const Eigen::Vector2d sensor(rig.mounts()[0].x, rig.mounts()[0].y);
-  const Eigen::Vector2d dir = (kLeft - sensor).normalized(), side(-dir.y(), dir.x());
-  board.walls.push_back({sensor + 0.14 * dir - 0.10 * side, sensor + 0.14 * dir + 0.10 * side});
+  const sim_lrf::Scene board = board_hiding_the_left_leg(rig);
   const auto legs = [](double) { return legs_at(kLeft, kRight); };
   for (std::size_t k = 0; k < 10; ++k) rig.step(tracker, k, legs);
   for (std::size_t k = 10; k < 60; ++k) rig.step(tracker, k, legs, board);  // 1.25 s
@@ -185,10 +198,14 @@ TEST(LegTracker, AWallBesideThePartnerIsNotALeg) {
   for (std::size_t k = 0; k < 120; ++k) {
     const LegTrackerOutput& o = rig.step(tracker, k, legs, wall);
     for (std::size_t c = 0; c < tracker.candidate_count(); ++c) {
-      const Eigen::Vector2d p = tracker.candidate(c).centre;
+      const LegCandidate& cand = tracker.candidate(c);
+      const Eigen::Vector2d p = cand.centre;
       const sim_lrf::LegPair g = legs(static_cast<double>(o.stamp_ns) * 1e-9);
       ASSERT_LT(std::min((p - g.left).norm(), (p - g.right).norm()), 0.05)
-          << "a candidate that is no leg at (" << p.x() << ", " << p.y() << ")";
+          << "step " << k << ": a candidate that is no leg at (" << p.x() << ", " << p.y()
+          << "): sensor " << int(cand.sensor) << ", r " << cand.radius << ", rms " << cand.rms
+          << ", chord " << cand.width << ", " << cand.points << " points, from "
+          << (cand.from_width ? "the width" : "a fit") << (cand.from_split ? ", split" : "");
     }
     if (k < 10) continue;
     ASSERT_EQ(o.status, TrackerStatus::kTracking) << k << ": " << o.reason;

@@ -71,7 +71,10 @@ TEST(ScanSynthesizer, ASensorInsideACircleDoesNotSeeIt) {
   nobody.left_present = false;
   s.synthesize({0.24, 0.17, 0.35}, body, nobody, mm.data());  // mounted inside the base outline
   for (auto v : mm) EXPECT_EQ(v, kNoObjectCode);
-  s.synthesize({0.40, 0.0, 0.0}, body, nobody, mm.data());  // outside: sees it behind
+  // Outside, facing it: the base subtends +-asin(0.30 / 0.40) = +-48.6 deg, about 390 steps.
+  // (Facing away, yaw 0, it would be in the 90 deg blind sector behind the sensor but for
+  // 2 x 3.6 deg at the edges of the field of view: ~30 steps.)
+  s.synthesize({0.40, 0.0, kPi}, body, nobody, mm.data());
   int body_hits = 0;
   for (auto v : mm) body_hits += v != kNoObjectCode;
   EXPECT_GT(body_hits, 100);

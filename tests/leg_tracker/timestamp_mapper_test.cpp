@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 namespace dtr::leg_tracker {
@@ -15,16 +17,30 @@ TEST(TimestampMapper, UsesTheLeastDelayedReply) {
   const std::int64_t host0 = 1700000000000000000LL;  // host time of sensor ms 1000
   std::mt19937 rng(1);
   std::uniform_int_distribution<int> jitter(0, 3000000);  // 0..3 ms transport delay
-  std::int64_t last = 0;
-  for (int k = 0; k < 400; ++k) {
+  int estimated_at = -1;
+  double worst_before = 0.0, worst_after = 0.0;
+  for (int k = 0; k < 1200; ++k) {  // 30 s
     const std::uint32_t sensor = 1000 + 25 * static_cast<std::uint32_t>(k);
     const std::int64_t step0 = host0 + 25 * kMs * k;
     const std::int64_t recv = step0 + 18750000 + (k == 0 ? 2500000 : jitter(rng));
-    last = m.map(sensor, recv);
-    if (k > 50) {
-      EXPECT_NEAR(static_cast<double>(last - step0), 0.0, 0.2e6) << k;
+    const double err = static_cast<double>(m.map(sensor, recv) - step0);
+    EXPECT_GE(err, 0.0) << k;  // never earlier than the least delay
+    if (m.has_drift_estimate() && estimated_at < 0) estimated_at = k;
+    if (k <= 50) continue;
+    if (estimated_at < 0) {
+      worst_before = std::max(worst_before, err);
+    } else if (k > estimated_at + 40) {  // one second to shed the worst-case creep's excess
+      worst_after = std::max(worst_after, err);
     }
   }
+  // Until the drift is estimated the offset creeps at the worst case, 200 ppm: 5 us per
+  // scan, floating ~0.15 ms (up to ~0.5 ms) above the least delay with 3 ms of jitter.
+  ASSERT_GT(estimated_at, 0);
+  EXPECT_LT(estimated_at, 40 * 7);  // within 7 s (min_span 4 s of 1 s windows)
+  EXPECT_LT(worst_before, 0.6e6);
+  // Then at the estimated drift (~0) + 20 ppm: within 0.2 ms of the least delay.
+  EXPECT_LT(worst_after, 0.2e6);
+  EXPECT_NEAR(m.drift_estimate(), 0.0, 20e-6);
   EXPECT_EQ(m.resets(), 0u);
 }
 
@@ -52,6 +68,34 @@ TEST(TimestampMapper, FollowsASensorClockRunningSlow) {
     err = m.map(sensor, host) - host;
   }
   EXPECT_LT(std::abs(static_cast<double>(err)), 1.5e6);  // within the 1 ms resolution and drift
+  ASSERT_TRUE(m.has_drift_estimate());
+  EXPECT_NEAR(m.drift_estimate(), 100e-6, 30e-6);  // the 1 ms truncation makes it coarse
+}
+
+TEST(TimestampMapper, EstimatesTheDriftUnderJitterAndStaysOnTheLeastDelay) {
+  // 150 ppm slow sensor clock (in us, no truncation), 0..3 ms jitter, 60 s.
+  TimestampMapper m(0, 200.0);
+  std::mt19937 rng(4);
+  std::uniform_int_distribution<int> jitter(0, 3000000);
+  double worst = 0.0, least = 1e18;
+  for (int k = 0; k < 40 * 60; ++k) {
+    const std::int64_t step0 = 2000000000LL + 25 * kMs * k;
+    // The sensor's ms counter loses 150 us per second against the host.
+    const auto sensor = static_cast<std::uint32_t>((static_cast<double>(25 * k) * (1.0 - 150e-6)));
+    const std::int64_t recv = step0 + jitter(rng);
+    const double err = static_cast<double>(m.map(sensor, recv) - step0);
+    if (k > 40 * 20) {
+      worst = std::max(worst, err);
+      least = std::min(least, err);
+    }
+  }
+  ASSERT_TRUE(m.has_drift_estimate());
+  EXPECT_NEAR(m.drift_estimate(), 150e-6, 25e-6);
+  // The sensor counter truncates to 1 ms: while the offset climbs one of the envelope's
+  // 1 ms steps a scan maps up to 1 ms early; late by no more than the creep's excess over
+  // the least delay (creeping at 2 x 150 + 20 ppm, clamped to 200 ppm, with 3 ms jitter).
+  EXPECT_GT(least, -1.1e6);
+  EXPECT_LT(worst, 0.5e6);
 }
 
 TEST(TimestampMapper, RestartsWhenTheSensorClockJumps) {

@@ -120,10 +120,18 @@ double line_fit_rms(const Eigen::Vector2d* p, std::size_t n) noexcept {
     syy += d.y() * d.y();
     sxy += d.x() * d.y();
   }
-  // Smallest eigenvalue of the scatter matrix = sum of squared distances to the line.
-  const double tr = sxx + syy, det = sxx * syy - sxy * sxy;
-  const double lmin = 0.5 * tr - std::sqrt(std::max(0.0, 0.25 * tr * tr - det));
-  return std::sqrt(std::max(0.0, lmin) / static_cast<double>(n));
+  // The residuals to the principal axis (the eigenvector of the larger eigenvalue of the
+  // scatter matrix, well conditioned), summed directly. The smallest eigenvalue itself,
+  // tr/2 - sqrt(tr^2/4 - det), cancels to about eps * tr: its square root would put a floor
+  // of ~1e-8 m under the residual of points exactly on a line.
+  const double theta = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
+  const Eigen::Vector2d normal(-std::sin(theta), std::cos(theta));
+  double ss = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e = (p[i] - m).dot(normal);
+    ss += e * e;
+  }
+  return std::sqrt(ss / static_cast<double>(n));
 }
 
 }  // namespace dtr::leg_tracker

@@ -190,10 +190,18 @@ bool LegDetector::single(const ScanPoint* pts, std::size_t b, std::size_t e, boo
   double r0 = leg_.radius;
   bool from_width = false;
   if (free_begin && free_end && n >= 6 && angle_increment != 0.0 &&
-      width_estimate(pts, b, e, o, angle_increment, c0, r0) && r0 >= leg_.min_radius &&
-      r0 <= leg_.max_radius) {
-    from_width = true;
-  } else {
+      width_estimate(pts, b, e, o, angle_increment, c0, r0)) {
+    // Both ends are silhouette edges: the angular width is the whole object's. Narrower
+    // than the thinnest leg (a post, a narrow board, a hand-held object) is no leg, however
+    // well a circle with the prior's radius fits its points (a 5 cm board under 5 mm of
+    // range noise does).
+    if (r0 < leg_.min_radius) {
+      why = Rejection::kTooNarrow;
+      return false;
+    }
+    from_width = r0 <= leg_.max_radius;
+  }
+  if (!from_width) {
     LegCandidate g;
     if (!fit_scratch(n, o, leg_.radius, leg_.radius_sigma, g, why, false)) return false;
     c0 = g.centre;

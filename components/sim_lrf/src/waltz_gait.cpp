@@ -96,8 +96,12 @@ WaltzGait::WaltzGait(WaltzGaitParams params, std::vector<WaltzFigure> lesson)
       const bool first_left = f == WaltzFigure::kBackward;
       const double s1 = first_left ? -1.0 : 1.0;  // lateral side of the first foot
       const Eigen::Vector2d lat(0.0, 1.0);
+      // The second foot lands half the closed spacing off the centre line, the first closes
+      // beside it: the figure ends with the feet closed on the line it started on (had the
+      // second foot landed at the walking spacing, the feet would end 13 cm apart, the couple
+      // would drift sideways and the close changes after it would start from open feet).
       add(first_left, centre + p_.step_length * u + s1 * 0.5 * p_.foot_spacing * lat);
-      add(!first_left, centre + 2.0 * p_.step_length * u - s1 * 0.5 * p_.foot_spacing * lat);
+      add(!first_left, centre + 2.0 * p_.step_length * u - s1 * 0.5 * p_.closed_spacing * lat);
       add(first_left, centre + 2.0 * p_.step_length * u + s1 * 0.5 * p_.closed_spacing * lat);
     } else {
       // Travel side: +y for CCL*, -y for CCR*. The first foot is the one on that side

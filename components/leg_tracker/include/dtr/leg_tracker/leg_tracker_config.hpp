@@ -46,7 +46,7 @@ struct TrackingConfig {
   double occluded_velocity_decay_s = 0.15; // s: a hidden leg's velocity decays (it stands)
   double max_occluded_s = 1.0;           // s: a leg hidden behind something longer is lost
   double max_missing_s = 0.25;           // s: a leg in plain view but not seen longer is lost
-  double max_position_sigma = 0.20;      // m: a track this uncertain is lost
+  double max_position_sigma = 0.30;      // m: a track this uncertain is lost
   double max_leg_separation = 0.80;      // m: two legs of one person
   double init_min_separation = 0.06;     // m: a new pair of legs...
   double init_max_separation = 0.60;
