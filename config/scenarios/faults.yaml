@@ -11,4 +11,4 @@ faults:
   - {kind: lrf_disconnect, at_s: 8.0, duration_s: 2.0, lrf: lrf_right_link}
   - {kind: ft_status, at_s: 12.0, duration_s: 0.5, status: 0x80000000}
   - {kind: ft_dropout, at_s: 16.0, duration_s: 0.5}
-  - {kind: drive_fault, at_s: 20.0, axis: 4, code: 0x2310}
+  - {kind: drive_fault, at_s: 20.0, duration_s: 3.0, axis: 4, code: 0x2310}

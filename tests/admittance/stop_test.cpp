@@ -98,7 +98,8 @@ RampCheck check_ramp(Dancer& d, const std::function<void(CoreInputs&)>& cause,
         EXPECT_TRUE(zero) << "moves again while stopped";
         if (k > r.steps_to_zero + 5) {
           EXPECT_EQ(o.state, final_state);
-          EXPECT_EQ(o.stop_flag, final_state == CoreState::stopped);
+          // The flag marks the controller's own held stop only (not an echo of another's).
+          EXPECT_EQ(o.stop_flag, final_state == CoreState::stopped && d.core->stops().own_active());
         }
       }
       if (r.steps_to_zero >= 0 && k > r.steps_to_zero + 50) break;
@@ -136,6 +137,9 @@ TEST(StopPaths, StopRequestOfAnotherComponent) {
   expect_within_ramp(r);
   EXPECT_FALSE(r.published) << "another component's stop is not ours to publish";
   EXPECT_EQ(d.core->stops().reason(), msg::STOP_SENSOR_FAULT);
+  EXPECT_EQ(d.out.state, CoreState::stopped);
+  EXPECT_FALSE(d.out.stop_flag) << "another component's stop is not echoed in the command: the servo "
+                                   "would wait for unflagged commands while we wait for its clear";
   // Cleared by its source: the robot dances on, from zero, smoothly.
   d.step([](CoreInputs& in) {
     in.stops[0] = testing::stop_input("dtr-ft-sensor", false, msg::STOP_SENSOR_FAULT);

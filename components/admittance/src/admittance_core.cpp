@@ -362,7 +362,11 @@ void AdmittanceCore::step(const CoreInputs& in, CoreOutputs& out) noexcept {
     state_ = CoreState::running;
   }
   out.state = state_;
-  out.stop_flag = stop && at_rest;
+  // Only the controller's own stop flags the command. A stop of another component (the servo,
+  // the F/T reader, the operator) is on dtr/safety/stop already; echoing it in the command
+  // would keep the servo from ever re-enabling (it waits for commands without the flag) while
+  // this controller waits for the servo to withdraw its stop.
+  out.stop_flag = stops_.own_active() && at_rest;
 
   // Own stop raised this step: publish it.
   if (counters_.own_stops > published_stops_) {

@@ -1,5 +1,8 @@
 #include "face_node.hpp"
 
+#include <chrono>
+#include <thread>
+
 #include <csignal>
 #include <utility>
 
@@ -177,6 +180,13 @@ int FaceNode::run() {
     loop.wait_next();
   }
   loop_ = nullptr;
+  if (!live_.outputs.snapshot.empty()) {
+    // The last frame (at the end of a lesson: the session's result) is the snapshot left
+    // behind; a periodic one still being encoded is waited for, briefly.
+    for (int tries = 0; tries < 50 && !outputs_->write_snapshot(renderer_->frame()); ++tries) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
   const LoopStatistics st = loop.statistics();
   spdlog::info("dtr-face: stopped after {} cycles, {} frames rendered, {} overruns",
                st.cycles, frames_rendered_, st.overruns);

@@ -135,7 +135,13 @@ void ServoMaster::latch(msg::StopReason reason, bool publish, std::int64_t now_n
   std::vsnprintf(text, sizeof text, fmt, ap);
   va_end(ap);
   if (latched_) {
-    event(ServoEvent::Level::kWarn, "while stopped: %s", text);
+    // A cause that repeats every cycle (commands with the stop flag, a stream of stop requests)
+    // is logged when it changes and at most once a second, not at the cycle rate.
+    if (std::strcmp(text, while_stopped_text_) != 0 || now_ns - while_stopped_log_ns_ >= 1000 * kMs) {
+      copy_text(while_stopped_text_, sizeof while_stopped_text_, text);
+      while_stopped_log_ns_ = now_ns;
+      event(ServoEvent::Level::kWarn, "while stopped: %s", text);
+    }
     return;
   }
   latched_ = true;

@@ -268,6 +268,8 @@ int lesson(const LessonOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
     std::string last;
     double lesson_end_at = -1.0;
+    double result_since = -1.0;  // when the lesson's last feedback arrived
+    constexpr double kShowResultS = 2.0;
     bool first_reset_done = false;
     unsigned stops_seen = 0;
     double reset_due = -1.0;
@@ -306,7 +308,13 @@ int lesson(const LessonOptions& o) {
       if (p.lesson_ended && lesson_end_at < 0.0) lesson_end_at = el;
       // The lesson is over when the controller says so and the coach scored the last figure
       // (or 5 s later at the latest).
-      if (lesson_end_at >= 0.0 && (p.last_feedback || el - lesson_end_at > 5.0)) {
+      // Then the face shows the session's result (knowledge of results, eq. 11) for a moment,
+      // so the video and the last snapshot end on it.
+      if (lesson_end_at >= 0.0 && result_since < 0.0 &&
+          ((p.last_feedback && p.session_result) || el - lesson_end_at > 5.0)) {
+        result_since = el;
+      }
+      if (result_since >= 0.0 && el - result_since >= kShowResultS) {
         ended_ok = true;
         sup.request_stop("the lesson ended");
         return;

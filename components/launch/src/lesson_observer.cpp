@@ -129,6 +129,7 @@ void LessonObserver::loop() noexcept {
       p_.accuracy = fb.accuracy();
       p_.error = fb.error();
       p_.zone = zone_name(fb.online_zone());
+      if (fb.session_end()) p_.session_result = true;
       if (fb.session_end() || (planned_ > 0 && p_.feedbacks >= planned_)) p_.last_feedback = true;
     }
     while (couple_.take(cs)) {

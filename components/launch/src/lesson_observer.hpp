@@ -27,6 +27,7 @@ struct LessonProgress {
   std::string zone = "-";
   bool lesson_ended = false;
   bool last_feedback = false;    // the feedback of the last figure (or session_end) arrived
+  bool session_result = false;   // the coach's final feedback (session_end: eq. 11 accuracy) arrived
   unsigned stops = 0;            // active stop requests seen
   std::string last_stop;
 };

@@ -79,7 +79,7 @@ struct CoreOutputs {
   msg::ControlMode mode = msg::MODE_VELOCITY;
   Axes drive_velocity{};                 // CSV targets (wheel_1..3 rad/s, q1 m/s, q2..q4 rad/s)
   Axes drive_torque{};                   // CST targets (torque mode)
-  bool stop_flag = false;                // the command is a held safe stop
+  bool stop_flag = false;                // the command is a held safe stop of this controller's own
   // dtr/couple/state
   Axes xd_dot{};                         // desired (eq. 4, after mu_s)
   Axes xc_dot{};                         // commanded (eq. 1, limited)

@@ -230,6 +230,8 @@ class ServoMaster {
   std::array<bool, kMaxBuses> bus_recovery_request_{};
   std::array<bool, kMaxBuses> bus_recovery_sent_{};
   std::int64_t last_error_frame_log_ns_ = 0;
+  char while_stopped_text_[128] = {};  // the last "while stopped" cause logged, and when
+  std::int64_t while_stopped_log_ns_ = 0;
 
   // shutdown
   int shutdown_stage_ = 0;
