@@ -103,6 +103,44 @@ std::size_t count(const std::string& text, const std::string& what) {
 
 bool alive(pid_t pid) { return ::kill(pid, 0) == 0; }
 
+// SYSTEM.md section 7: every executable takes --help, --config, --domain and --qos, and a
+// usage error is one line naming the cause with a non-zero exit.
+TEST(Launcher, CommonCommandLine) {
+  const std::string f = write_file("cli.yaml", R"(
+name: cli
+variables: {DOMAIN: "0", QOS: default.xml}
+boards:
+  - name: b
+    processes:
+      - {name: p, command: /bin/echo, args: ["${DOMAIN}", "${QOS}"]}
+)");
+  Launch help = start({"--help"});
+  ASSERT_TRUE(wait_exit(help, 10s));
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.output.find("--config"), std::string::npos) << help.output;
+
+  Launch none = start({});
+  ASSERT_TRUE(wait_exit(none, 10s));
+  EXPECT_EQ(none.status, 2);
+  EXPECT_EQ(count(none.output, "\n"), 1u) << none.output;
+  EXPECT_NE(none.output.find("dtr-launch: error: a deployment file is required"), std::string::npos) << none.output;
+
+  Launch bad = start({"--config", f, "--no-such-option"});
+  ASSERT_TRUE(wait_exit(bad, 10s));
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("dtr-launch: error:"), std::string::npos) << bad.output;
+
+  Launch checked = start({"--config", f, "--domain", "17", "--qos", "other.xml", "--check"});
+  ASSERT_TRUE(wait_exit(checked, 10s));
+  EXPECT_EQ(checked.status, 0) << checked.output;
+  EXPECT_NE(checked.output.find("/bin/echo 17 other.xml"), std::string::npos) << checked.output;
+
+  Launch missing = start({"--config", temp_dir() + "/missing.yaml"});
+  ASSERT_TRUE(wait_exit(missing, 10s));
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_NE(missing.output.find("missing.yaml"), std::string::npos) << missing.output;
+}
+
 TEST(Launcher, StartsPrefixesAndEndsWithTheDeployment) {
   const std::string f = write_file("ends.yaml", R"(
 name: ends

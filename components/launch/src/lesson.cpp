@@ -419,8 +419,11 @@ int run_lesson(int argc, char** argv) {
       ->capture_default_str();
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "dtr-launch lesson: error: %s (see --help)\n", e.what());
+    return 2;
   }
   try {
     return lesson(o);

@@ -1,8 +1,8 @@
 // dtr-launch: starts the executables of a deployment file, prefixes their output, watches
 // them, restarts them where the file says so, and stops them all cleanly on Ctrl-C or when
 // the deployment ends.
-//   dtr-launch FILE [--board NAME] [--set NAME=VALUE]... [--color auto|always|never]
-//              [--quiet] [--check]
+//   dtr-launch FILE | --config FILE [--domain ID] [--qos FILE] [--board NAME]
+//              [--set NAME=VALUE]... [--color auto|always|never] [--quiet] [--check]
 //   dtr-launch lesson [--figures N] [--out DIR] [...]   the simulated lesson (the main job)
 #include <unistd.h>
 
@@ -23,10 +23,15 @@ int run_file(int argc, char** argv) {
   CLI::App app{"dtr-launch: start the executables of a deployment file (YAML), prefix their "
                "output, watch and restart them, stop them all on Ctrl-C",
                "dtr-launch"};
-  std::string file, board, colour = "auto";
+  std::string file, config_file, board, colour = "auto", qos;
   std::vector<std::string> sets;
   bool quiet = false, check = false;
-  app.add_option("FILE", file, "Deployment file (deploy/*.yaml)")->required();
+  int domain = -1;
+  app.add_option("FILE", file, "Deployment file (deploy/*.yaml)");
+  app.add_option("--config", config_file, "Deployment file (the same as FILE)");
+  app.add_option("--domain", domain, "DDS domain of every process (the file's variable DOMAIN)")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--qos", qos, "Fast DDS XML profiles of every process (the file's variable QOS)");
   app.add_option("--board", board, "Start only the processes of this board");
   app.add_option("--set", sets, "Override a variable of the file: NAME=VALUE");
   app.add_option("--color", colour, "Colour the prefixes: auto, always, never")
@@ -36,11 +41,23 @@ int run_file(int argc, char** argv) {
   app.footer("Also: dtr-launch lesson --help (the simulated lesson)");
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "dtr-launch: error: %s (see --help)\n", e.what());
+    return 2;
+  }
+  if (file.empty()) file = config_file;
+  if (file.empty() || (!config_file.empty() && config_file != file)) {
+    std::fprintf(stderr, "dtr-launch: error: %s (see --help)\n",
+                 file.empty() ? "a deployment file is required: FILE or --config FILE"
+                              : "FILE and --config name different deployment files");
+    return 2;
   }
   try {
     std::map<std::string, std::string> overrides;
+    if (domain >= 0) overrides["DOMAIN"] = std::to_string(domain);
+    if (!qos.empty()) overrides["QOS"] = qos;
     for (const auto& s : sets) {
       const auto eq = s.find('=');
       if (eq == std::string::npos || eq == 0) throw dtr::ConfigError("--set '" + s + "': expected NAME=VALUE");
