@@ -3,12 +3,17 @@ wait_for_readers_s: 1.0   # publish: time for readers to match before the first 
 linger_s: 1.0             # after the last sample: time for reliable readers to acknowledge (s), [0, 60]
 loop_gap_s: 0.1           # --loop: pause between two passes, recording time (s), [0, 3600]
 regression:
-  # Cores that --regression runs (--cores overrides): coach (dtr::coach_node). admittance
-  # is a known name, not wired in yet (dtr-replay says so); see docs/tools.md.
-  cores: [coach]
+  # Cores that --regression runs (--cores overrides): coach (dtr::coach_node) and
+  # admittance (dtr::admittance_core, stepped on the recorded dtr/joints/command schedule);
+  # see docs/tools.md. A core the recording gives nothing to run on is noted, not compared.
+  cores: [coach, admittance]
   # Fields not compared: bookkeeping of the writer (sequence, participant name) and the
   # student's name (the core scores a fresh student of its own).
   ignore_fields: [header.seq, header.source, student_id]
   coach_config: ""        # "" = the recording's coach.yaml attachment, else config/coach.yaml
   coach_mode: ""          # "" = the coach configuration's; pt or constant
   student: replay         # the fresh student's name in the core's temporary database
+  admittance_config: ""   # "" = config/admittance.yaml (--admittance-config overrides)
+  admittance_lesson: ""   # "" = the recording's lesson.yaml attachment, else the configuration's lesson (--lesson)
+  admittance_lookahead_s: 0.05  # a step's wrench may be recorded up to this long after its command (s), [0, 10]
+  admittance_retries: 40  # re-runs that move a gains delivery by 1-2 steps after a difference that follows it, [0, 1000]

@@ -9,6 +9,12 @@ _dtr_common_flags(dtr_test_lesson)
 target_link_libraries(dtr_test_lesson PRIVATE dtr::common CLI11::CLI11)
 set_target_properties(dtr_test_lesson PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
+# Copies chosen topics of a recording into a small file (the golden recordings; not a test).
+add_executable(dtr_test_mcap_cut mcap_cut_main.cpp)
+_dtr_common_flags(dtr_test_mcap_cut)
+target_link_libraries(dtr_test_mcap_cut PRIVATE dtr::mcap dtr::record_core CLI11::CLI11)
+set_target_properties(dtr_test_mcap_cut PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
 dtr_add_test(replay_core SOURCES replay_core_test.cpp DEPS dtr::replay_core dtr::testing
   LABELS tools TIMEOUT 60)
 target_include_directories(test_replay_core PRIVATE ${DTR_REPLAY_TEST_INCLUDES})
@@ -16,7 +22,8 @@ target_include_directories(test_replay_core PRIVATE ${DTR_REPLAY_TEST_INCLUDES})
 dtr_add_test(replay_process SOURCES replay_process_test.cpp DEPS dtr::mcap dtr::dds_tools
   LABELS tools TIMEOUT 300)
 target_include_directories(test_replay_process PRIVATE ${DTR_REPLAY_TEST_INCLUDES})
-add_dependencies(test_replay_process dtr-replay dtr-record dtr-monitor dtr_test_publisher dtr_test_lesson)
+add_dependencies(test_replay_process dtr-replay dtr-record dtr-monitor dtr_test_publisher dtr_test_lesson
+                 dtr_test_mcap_cut)
 if(TARGET dtr-coach)
   add_dependencies(test_replay_process dtr-coach)
 endif()

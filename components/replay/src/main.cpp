@@ -27,6 +27,7 @@
 #include "dtr/common/periodic_loop.hpp"
 #include "dtr/mcap/mcap_reader.hpp"
 #include "dtr/record/topic_filter.hpp"
+#include "dtr/replay/admittance_regression_core.hpp"
 #include "dtr/replay/coach_regression_core.hpp"
 #include "dtr/replay/regression_runner.hpp"
 #include "dtr/replay/replay_clock.hpp"
@@ -57,6 +58,8 @@ struct Options {
   std::vector<std::string> cores;
   std::string coach_config;
   std::string coach_mode;
+  std::string admittance_config;
+  std::string lesson;
 };
 
 std::string seconds_text(double s) {
@@ -149,34 +152,111 @@ coach::CoachConfig coach_config_for(const Options& o, const ReplayConfig& cfg, m
   return coach::CoachConfig::load_file(path);
 }
 
+// The admittance core's configuration and lesson: options, then replay.yaml, then the
+// recording's lesson.yaml attachment (a lesson plan names no files), then the defaults.
+AdmittanceSetup admittance_setup_for(const Options& o, const ReplayConfig& cfg, mcap::McapReader& reader,
+                                     std::string& source) {
+  std::string path = !o.admittance_config.empty() ? o.admittance_config : cfg.regression.admittance_config;
+  if (path.empty()) path = default_config_path("admittance.yaml");
+  std::string lesson = !o.lesson.empty() ? o.lesson : cfg.regression.admittance_lesson;
+  std::string tmp;
+  if (lesson.empty()) {
+    for (const auto& a : reader.attachments()) {
+      if (a.name == "lesson.yaml") {
+        char tmpl[] = "/tmp/dtr-replay-lesson-yaml-XXXXXX";
+        const int fd = mkstemp(tmpl);
+        if (fd < 0) throw std::runtime_error("cannot create a temporary file");
+        ::close(fd);
+        std::ofstream(tmpl, std::ios::binary) << a.data;
+        tmp = lesson = tmpl;
+        break;
+      }
+    }
+  }
+  AdmittanceSetup s;
+  try {
+    s = AdmittanceSetup::load(path, lesson);
+  } catch (...) {
+    if (!tmp.empty()) ::unlink(tmp.c_str());
+    throw;
+  }
+  if (!tmp.empty()) ::unlink(tmp.c_str());
+  source = path + ", lesson " + (tmp.empty() ? s.lesson_path : o.file + " (attachment lesson.yaml)");
+  return s;
+}
+
 int regression(const Options& o, const ReplayConfig& cfg) {
   mcap::McapReader reader;
   reader.open(o.file);
   // Attachments live at the start of the file: a read that stops at once collects them.
   reader.read([](const mcap::MessageView&) { return false; });
   const std::vector<std::string> names = o.cores.empty() ? cfg.regression.cores : o.cores;
-  std::vector<std::unique_ptr<RegressionCore>> cores;
+  std::unique_ptr<coach::CoachConfig> coach_cfg;
+  std::unique_ptr<AdmittanceSetup> adm_setup;
   for (const auto& n : names) {
     if (n == "coach") {
       std::string source;
-      coach::CoachConfig c = coach_config_for(o, cfg, reader, source);
+      coach_cfg = std::make_unique<coach::CoachConfig>(coach_config_for(o, cfg, reader, source));
       const std::string mode = !o.coach_mode.empty() ? o.coach_mode : cfg.regression.coach_mode;
-      if (mode == "pt") c.mode = coach::CoachMode::pt;
-      if (mode == "constant") c.mode = coach::CoachMode::constant;
-      spdlog::info("coach core: configuration {}, mode {}", source, coach::mode_name(c.mode));
-      cores.push_back(std::make_unique<CoachRegressionCore>(c, cfg.regression.student));
+      if (mode == "pt") coach_cfg->mode = coach::CoachMode::pt;
+      if (mode == "constant") coach_cfg->mode = coach::CoachMode::constant;
+      spdlog::info("coach core: configuration {}, mode {}", source, coach::mode_name(coach_cfg->mode));
     } else if (n == "admittance") {
-      throw std::runtime_error("the admittance core is not wired into dtr-replay yet (it needs the "
-                               "message-level node logic of dtr-admittance, as the coach has CoachNode); "
-                               "run --cores coach");
+      std::string source;
+      adm_setup = std::make_unique<AdmittanceSetup>(admittance_setup_for(o, cfg, reader, source));
+      spdlog::info("admittance core: configuration {}", source);
     } else {
       throw std::runtime_error("unknown core '" + n + "'; known: coach, admittance");
     }
   }
-  if (cores.empty()) throw std::runtime_error("no core to run (--cores or regression.cores)");
+  if (!coach_cfg && !adm_setup) throw std::runtime_error("no core to run (--cores or regression.cores)");
   const std::int64_t t0 = monotonic_ns();
-  RegressionRunner runner(std::move(cores), cfg.regression.ignore_fields);
-  const RegressionResult r = runner.run(reader);
+  // The admittance controller applies a gains or stop sample at the step it arrives, which
+  // the recording does not say: when a difference follows such a delivery, the run is
+  // repeated with that delivery moved by one or two steps (kept when the difference moves later).
+  std::map<std::uint64_t, int> shifts;
+  RegressionResult r;
+  RegressionResult best;
+  bool have_best = false;
+  long long suspect = -1;
+  std::size_t next_try = 0;
+  const int kTries[] = {-1, 1, -2, 2};
+  std::map<std::uint64_t, int> best_shifts;
+  for (int attempt = 0; attempt < cfg.regression.admittance_retries + 1; ++attempt) {
+    std::vector<std::unique_ptr<RegressionCore>> cores;
+    AdmittanceRegressionCore* adm = nullptr;
+    for (const auto& n : names) {
+      if (n == "coach") cores.push_back(std::make_unique<CoachRegressionCore>(*coach_cfg, cfg.regression.student));
+      if (n == "admittance") {
+        auto c = std::make_unique<AdmittanceRegressionCore>(*adm_setup, cfg.regression.admittance_lookahead_s, shifts);
+        adm = c.get();
+        cores.push_back(std::move(c));
+      }
+    }
+    mcap::McapReader rd;
+    rd.open(o.file);
+    RegressionRunner runner(std::move(cores), cfg.regression.ignore_fields);
+    r = runner.run(rd);
+    if (attempt > 0) {
+      spdlog::info("regression attempt {}: gains delivery shifts {}: {}", attempt + 1, shifts.size(),
+                   r.identical ? "identical" : std::to_string(r.compared) + " output(s) identical before a difference");
+    }
+    if (r.identical) break;
+    if (!have_best || r.compared > best.compared) {
+      // Progress: keep these shifts; look for the next suspect.
+      best = r;
+      best_shifts = shifts;
+      have_best = true;
+      suspect = adm ? adm->shift_suspect() : -1;
+      spdlog::info("regression: difference after {} output(s); suspect input {}", r.compared, suspect);
+      next_try = 0;
+      if (suspect < 0 || shifts.count(static_cast<std::uint64_t>(suspect))) break;
+    }
+    if (next_try >= sizeof kTries / sizeof kTries[0]) break;
+    shifts = best_shifts;
+    shifts[static_cast<std::uint64_t>(suspect)] = kTries[next_try++];
+  }
+  if (!r.identical && have_best) r = best;
   const double took = static_cast<double>(monotonic_ns() - t0) * 1e-9;
   if (!r.file_problem.empty()) {
     std::fprintf(stderr, "dtr-replay: warning: %s\n  compared the outputs up to the last good record.\n",
@@ -383,11 +463,15 @@ int main(int argc, char** argv) {
   app.add_flag("--info", o.info, "Print what the recording holds and exit (status 3 if it is damaged)");
   app.add_flag("--regression", o.regression,
                "Feed the recorded inputs through the cores and compare their outputs with the recorded ones");
-  app.add_option("--cores", o.cores, "Cores for --regression (coach; default: config)")->delimiter(',');
+  app.add_option("--cores", o.cores, "Cores for --regression (coach, admittance; default: config)")->delimiter(',');
   app.add_option("--coach-config", o.coach_config, "Coach configuration for --regression (default: the "
                                                    "recording's coach.yaml attachment, else config/coach.yaml)");
   app.add_option("--coach-mode", o.coach_mode, "pt or constant (default: the coach configuration's)")
       ->check(CLI::IsMember({"pt", "constant"}));
+  app.add_option("--admittance-config", o.admittance_config,
+                 "Admittance configuration for --regression (default: config/admittance.yaml)");
+  app.add_option("--lesson", o.lesson, "Lesson plan of the admittance core for --regression (default: the "
+                                       "recording's lesson.yaml attachment, else the configuration's lesson)");
   if (const int rc = dtr::parse_command_line(app, argc, argv, o.common); rc >= 0) return rc;
   try {
     ReplayConfig cfg = ReplayConfig::load_file(o.common.config);

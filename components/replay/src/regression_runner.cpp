@@ -118,6 +118,22 @@ RegressionResult RegressionRunner::run(mcap::McapReader& reader) {
     const std::vector<RegressionCore*>* consumers = nullptr;
   };
   std::map<const mcap::Channel*, Route> routes;
+  // The core's outputs into their streams, compared; false at a difference or when the
+  // core says the recording cannot be replayed through it.
+  auto deliver = [&](RegressionCore* c, std::uint64_t after) {
+    for (CoreOutput& o : out) {
+      Stream* s = stream_of(c, o.topic);
+      if (s == nullptr) continue;
+      s->produced_any = true;
+      s->produced.push_back(Produced{std::move(o.payload), after});
+      if (!match(*s, r)) return false;
+    }
+    if (!c->problem().empty()) {
+      r.difference = "core " + std::string(c->name()) + " cannot replay this recording: " + c->problem();
+      return false;
+    }
+    return true;
+  };
   const mcap::ReadReport rep = reader.read([&](const mcap::MessageView& m) {
     if (!have_first) {
       first_log_ = m.log_time;
@@ -135,6 +151,10 @@ RegressionResult RegressionRunner::run(mcap::McapReader& reader) {
     // A recorded output first (it may be an input of another core too).
     if (route->second.outputs != nullptr) {
       for (Stream* s : *route->second.outputs) {
+        if (!s->core->own_output(topic, m.data, m.size)) {
+          ++r.skipped_other;
+          continue;
+        }
         if (!s->produced_any && s->prod_head == s->produced.size()) {
           const tools::TypeInfo* type = reg.by_topic(topic);
           tools::Value v;
@@ -153,17 +173,18 @@ RegressionResult RegressionRunner::run(mcap::McapReader& reader) {
         ++r.inputs;
         out.clear();
         c->feed(topic, m.log_time, m.data, m.size, out);
-        for (CoreOutput& o : out) {
-          Stream* s = stream_of(c, o.topic);
-          if (s == nullptr) continue;
-          s->produced_any = true;
-          s->produced.push_back(Produced{std::move(o.payload), m.log_time});
-          if (!match(*s, r)) return false;
-        }
+        if (!deliver(c, m.log_time)) return false;
       }
     }
     return true;
   });
+  if (r.difference.empty()) {
+    for (auto& c : cores_) {
+      out.clear();
+      c->finish(out);
+      if (!deliver(c.get(), last_log)) break;
+    }
+  }
   r.recording_s = have_first ? static_cast<double>(last_log - first_log_) * 1e-9 : 0.0;
   if (!rep.problem.empty()) r.file_problem = rep.problem;
   for (auto& c : cores_) {
@@ -179,6 +200,11 @@ RegressionResult RegressionRunner::run(mcap::McapReader& reader) {
   for (auto& s : streams_) {
     const std::size_t rec_left = s->recorded.size() - s->rec_head;
     const std::size_t pro_left = s->produced.size() - s->prod_head;
+    if (rec_left > 0 && !s->core->ran()) {
+      r.notes.push_back(std::string(s->core->name()) + ": " + std::to_string(rec_left) + " recorded output(s) on " +
+                        s->topic + " not compared (the recording gave the core nothing to run on)");
+      continue;
+    }
     if (rec_left > 0) {
       r.difference = "the recording has " + std::to_string(rec_left) + " more output(s) on " + s->topic +
                      " than core " + s->core->name() + " produced (the first at " +

@@ -1,8 +1,8 @@
 #pragma once
 // A core as the regression mode drives it: recorded inputs in (serialized payloads, in
 // recording order), the samples the core would publish out. Implementations wrap the
-// functional cores of the components (the coach's CoachNode; the admittance controller's
-// core once it exists), never their DDS shells.
+// functional cores of the components (the coach's CoachNode, the admittance controller's
+// AdmittanceCore), never their DDS shells.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -32,6 +32,24 @@ class RegressionCore {
     (void)topic;
     (void)recorded;
     return false;
+  }
+  // False for a recorded sample on an output topic that another component wrote (e.g. the
+  // stop requests of others on dtr/safety/stop): not compared.
+  virtual bool own_output(const std::string& topic, const std::uint8_t* data, std::size_t size) const {
+    (void)topic;
+    (void)data;
+    (void)size;
+    return true;
+  }
+  // Called once after the last recorded message: outputs the core still holds back.
+  virtual void finish(std::vector<CoreOutput>& out) { (void)out; }
+  // False when the recording gave the core nothing to run on (its recorded outputs are then
+  // noted, not compared).
+  virtual bool ran() const noexcept { return true; }
+  // Non-empty: the recording cannot be replayed through this core (why); the run stops.
+  virtual const std::string& problem() const noexcept {
+    static const std::string none;
+    return none;
   }
   // One line about inputs the core rejected (empty: none).
   virtual std::string notes() const { return ""; }

@@ -20,6 +20,7 @@ struct RegressionResult {
   std::uint64_t inputs = 0;        // recorded inputs fed
   std::uint64_t compared = 0;      // outputs compared
   std::uint64_t skipped_startup = 0;
+  std::uint64_t skipped_other = 0; // recorded samples of other writers on an output topic
   std::map<std::string, std::uint64_t> compared_per_topic;
   double recording_s = 0.0;        // span of the recording's log times
   std::vector<std::string> notes;  // per core
