@@ -50,11 +50,16 @@ tracker:
     point_sigma: 0.01         # m, range noise of one return
     max_fit_rms: 0.02         # m, circle-fit residual accepted
     straight_ratio: 0.8       # wide segments fitting a line this well are walls, not legs
+    min_curvature_f: 12.0     # the circle must fit better than a line: F = (SS_line - SS_circle) /
+                              #   (SS_circle / (n - 3)) at least this (0.1 % for a flat piece; 0: off)
     split_depth: 0.025        # m, junction depth between two touching legs
 
   tracking:
-    acceleration_sigma: 1.5   # m/s^2/sqrt(Hz), constant-velocity model's white acceleration at rest,
+    acceleration_sigma: 1.0   # m/s^2/sqrt(Hz), constant-velocity model's white acceleration at rest,
     acceleration_sigma_per_speed: 0.0  # plus this per m/s of the leg's speed
+    acceleration_sigma_max: 3.0   # manoeuvring (innovations larger than expected): up to this (0: off)
+    maneuver_nis_span: 8.0    #   reached when the NIS average exceeds 2 (consistent) by this
+    maneuver_gain: 0.3        #   moving-average gain of the NIS per update
     measurement_sigma: 0.0015 # m, floor of a detection's noise (centre from the arc's width)
     fit_sigma: 0.006          # m, noise of a detection from a circle fit (a partly hidden leg)
     initial_velocity_sigma: 1.0
@@ -67,7 +72,7 @@ tracker:
     occluded_velocity_decay_s: 0.15 # s, a hidden leg's velocity decays (it is standing)
     max_occluded_s: 1.0       # s hidden behind something: then lost
     max_missing_s: 0.25       # s not seen although in view: then lost
-    max_position_sigma: 0.30  # m (a leg hidden for max_occluded_s reaches ~0.20 m: that limit decides)
+    max_position_sigma: 0.30  # m (a leg hidden for max_occluded_s reaches ~0.15 m: that limit decides)
     max_leg_separation: 0.80  # m between the two legs of one person
     init_min_separation: 0.06 # m, a new pair of legs
     init_max_separation: 0.60

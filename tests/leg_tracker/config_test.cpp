@@ -64,8 +64,9 @@ TEST(LegTrackerConfig, TheStructDefaultsAreTheFilesValues) {
   SAME(segmentation.max_gap_points); SAME(segmentation.min_points); SAME(segmentation.max_range);
   SAME(legs.radius); SAME(legs.radius_sigma); SAME(legs.min_radius); SAME(legs.max_radius);
   SAME(legs.min_width); SAME(legs.max_width); SAME(legs.max_pair_width); SAME(legs.point_sigma);
-  SAME(legs.max_fit_rms); SAME(legs.straight_ratio); SAME(legs.split_depth);
+  SAME(legs.max_fit_rms); SAME(legs.straight_ratio); SAME(legs.min_curvature_f); SAME(legs.split_depth);
   SAME(tracking.acceleration_sigma); SAME(tracking.acceleration_sigma_per_speed);
+  SAME(tracking.acceleration_sigma_max); SAME(tracking.maneuver_nis_span); SAME(tracking.maneuver_gain);
   SAME(tracking.measurement_sigma); SAME(tracking.fit_sigma); SAME(tracking.initial_velocity_sigma);
   SAME(tracking.gate_chi2); SAME(tracking.gate_sigma_floor); SAME(tracking.gate_distance);
   SAME(tracking.guided_margin); SAME(tracking.guided_min_points); SAME(tracking.guided_sigma);

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "dtr/sim_lrf/scan_synthesizer.hpp"
@@ -46,10 +49,17 @@ class DetectorTest : public ::testing::Test {
     Segment segs[64];
     const std::size_t ns = detector_.segment(pts.data(), np, in.angle_increment, segs, 64);
     std::vector<LegCandidate> out;
+    rejected_.clear();
     for (std::size_t i = 0; i < ns; ++i) {
       LegCandidate c[4];
-      const std::size_t k = detector_.detect(pts.data(), segs[i], in.angle_increment, c, 4);
+      Rejection why = Rejection::kNone;
+      const std::size_t k = detector_.detect(pts.data(), segs[i], in.angle_increment, c, 4, &why);
       out.insert(out.end(), c, c + k);
+      if (k == 0) {
+        const Eigen::Vector2d mid = 0.5 * (pts[segs[i].begin].p + pts[segs[i].end - 1].p);
+        rejected_ += "(" + std::to_string(mid.x()) + ", " + std::to_string(mid.y()) + "): " +
+                     std::to_string(static_cast<int>(why)) + "; ";
+      }
     }
     return out;
   }
@@ -69,6 +79,7 @@ class DetectorTest : public ::testing::Test {
   LegDetector detector_;
   ScanProjector projector_;
   std::vector<float> ranges_;
+  std::string rejected_;  // segments without a candidate in the last detect(): centre, Rejection
 };
 
 TEST_F(DetectorTest, OneLegOneCandidateAtItsCentre) {
@@ -116,6 +127,45 @@ TEST_F(DetectorTest, WallsAndBoardsAreNotLegs) {
   for (const auto& x : c) {
     ADD_FAILURE() << "candidate at (" << x.centre.x() << ", " << x.centre.y() << ") r " << x.radius;
   }
+}
+
+TEST_F(DetectorTest, TheWallSeenBetweenTheLegsIsNotALeg) {
+  // A wall behind the partner and one beside: through the gap between the legs this laser
+  // sees 8 cm of the wall behind and the corner, cut at both ends by the legs. Under 1 cm
+  // of noise that piece fits a 3.4 cm circle (it did, before segments cut at both ends were
+  // refused).
+  sim_lrf::Scene scene;
+  scene.walls.push_back({Eigen::Vector2d(0.3, -0.20), Eigen::Vector2d(1.5, -0.20)});
+  scene.walls.push_back({Eigen::Vector2d(1.0, -0.6), Eigen::Vector2d(1.0, 0.6)});
+  const Eigen::Vector2d l(0.62, -0.08), r(0.62, 0.08);
+  int found[2] = {0, 0};
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    for (const auto& x : detect(legs(l, r), scene, 0.01, 0.5, seed)) {
+      const double dl = (x.centre - l).norm(), dr = (x.centre - r).norm();
+      if (std::min(dl, dr) > 0.03) {
+        ADD_FAILURE() << "seed " << seed << ": candidate at (" << x.centre.x() << ", " << x.centre.y()
+                      << ") r " << x.radius << "; segments refused (centre: Rejection) " << rejected_;
+      }
+      ++found[dl < dr ? 0 : 1];
+    }
+  }
+  EXPECT_GE(found[0], 38);  // the legs themselves are still found
+  EXPECT_GE(found[1], 38);
+}
+
+TEST_F(DetectorTest, ASegmentCutAtBothEndsIsRefused) {
+  ScanPoint pts[12];
+  for (int i = 0; i < 12; ++i) {
+    const double a = -0.3 + 0.6 * i / 11.0;
+    pts[i].p = {0.6 + 0.05 * std::cos(a + 3.14159265), 0.05 * std::sin(a)};  // a leg-like arc
+    pts[i].range = pts[i].p.norm();
+    pts[i].index = static_cast<std::uint16_t>(i);
+  }
+  LegCandidate c[2];
+  Rejection why = Rejection::kNone;
+  Segment both_cut{0, 12, 0, false, false};
+  EXPECT_EQ(detector_.detect(pts, both_cut, 0.004, c, 2, &why), 0u);
+  EXPECT_EQ(why, Rejection::kBetweenOccluders);
 }
 
 TEST_F(DetectorTest, MixedPixelsAndNoiseKeepTheCentreWithinMillimetres) {

@@ -35,13 +35,16 @@ std::size_t LegDetector::segment(const ScanPoint* pts, std::size_t n, double ang
     return (b.p - a.p).norm() > thresh;
   };
   std::size_t begin = 0;
+  std::size_t prev = 0;  // the last point on the surface (not a stray one)
   for (std::size_t k = 1; k <= n; ++k) {
     bool split = k == n;
-    if (!split && jump(pts[k - 1], pts[k])) {
+    if (!split && jump(pts[prev], pts[k])) {
       // A single stray point (noise, a mixed pixel) does not split a surface: the points
-      // on both sides of it are still neighbours.
-      const bool stray = k + 1 < n && !jump(pts[k - 1], pts[k + 1]) && k - 1 > begin;
-      split = !stray;  // a stray point stays in; the fit's outlier rejection removes it
+      // on both sides of it are still neighbours. It stays in (the fit's outlier rejection
+      // removes it) but the next point is compared with the one before it.
+      const bool stray = k + 1 < n && !jump(pts[prev], pts[k + 1]) && k - 1 > begin;
+      if (stray) continue;
+      split = true;
     }
     if (split) {
       if (k - begin >= static_cast<std::size_t>(seg_.min_points)) {
@@ -60,6 +63,7 @@ std::size_t LegDetector::segment(const ScanPoint* pts, std::size_t n, double ang
       }
       begin = k;
     }
+    prev = k;
   }
   return count;
 }
@@ -125,6 +129,33 @@ bool LegDetector::fit_scratch(std::size_t n, const Eigen::Vector2d& o, double r0
   const double ps = leg_.point_sigma;
   out.sigma = std::sqrt(fit_sigma_ * fit_sigma_ + 4.0 * ps * ps / static_cast<double>(k));
   return true;
+}
+
+Rejection LegDetector::curved(const Eigen::Vector2d& c, double r, std::size_t n, bool wide) noexcept {
+  // Under range noise a short piece of wall fits a circle with the prior's radius about as
+  // well as a leg's arc does; the arc must fit a circle significantly better than a line.
+  // Both residuals are distances to the curve (the range-space fit's own residual is along
+  // the rays, inflated where they graze), over the points within 3 sigma of the circle
+  // (mixed pixels left out of both sums). The extra parameter's F statistic is ~F(1, n - 3)
+  // for a straight piece, large for a real arc (noise-free arcs: the circle's residual ~0).
+  const double limit = 3.0 * leg_.point_sigma;
+  std::size_t k = 0;
+  double ss_circle = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e = (scratch_[i] - c).norm() - r;
+    if (std::abs(e) > limit) continue;
+    inliers_[k++] = scratch_[i];
+    ss_circle += e * e;
+  }
+  if (k < 5) return Rejection::kNone;  // too few to tell: the other checks decide
+  const double line = line_fit_rms(inliers_.data(), k);
+  const double ss_line = line * line * static_cast<double>(k);
+  if (wide && ss_circle > leg_.straight_ratio * leg_.straight_ratio * ss_line) return Rejection::kStraight;
+  if (!(leg_.min_curvature_f > 0.0)) return Rejection::kNone;
+  // Floor of the circle's residual: the sensor's 1 mm range resolution.
+  const double floor = 1e-6 * static_cast<double>(k);
+  const double f = (ss_line - ss_circle) / (std::max(ss_circle, floor) / static_cast<double>(k - 3));
+  return f >= leg_.min_curvature_f ? Rejection::kNone : Rejection::kNotCurved;
 }
 
 bool LegDetector::width_estimate(const ScanPoint* pts, std::size_t b, std::size_t e,
@@ -235,8 +266,14 @@ bool LegDetector::single(const ScanPoint* pts, std::size_t b, std::size_t e, boo
     why = Rejection::kConcave;
     return false;
   }
-  if (width > 0.6 * leg_.max_width && f.rms > leg_.straight_ratio * line_fit_rms(scratch_.data(), n)) {
-    why = Rejection::kStraight;
+  // The centre within reach of its own points (a fit of a few points can run off).
+  if ((f.centre - m).norm() > f.radius + 3.0 * leg_.point_sigma) {
+    why = Rejection::kFitFailed;
+    return false;
+  }
+  const Rejection shape = curved(f.centre, f.radius, n, width > 0.6 * leg_.max_width);
+  if (shape != Rejection::kNone) {
+    why = shape;
     return false;
   }
   out.centre = f.centre;
@@ -267,6 +304,12 @@ std::size_t LegDetector::detect(const ScanPoint* pts, const Segment& s, double a
   const double width = (pts[s.end - 1].p - pts[s.begin].p).norm();
   if (width > leg_.max_pair_width) {
     if (why_out) *why_out = Rejection::kTooWide;
+    return 0;
+  }
+  if (!s.free_begin && !s.free_end) {
+    // Cut at both ends: seen through a gap between two nearer objects (the wall between the
+    // partner's legs). With noise a short piece of wall or a corner fits a leg-sized circle.
+    if (why_out) *why_out = Rejection::kBetweenOccluders;
     return 0;
   }
   // Junction of two touching legs: a clear interior maximum of the smoothed range.
@@ -305,6 +348,10 @@ std::size_t LegDetector::detect(const ScanPoint* pts, const Segment& s, double a
     if (count < cap &&
         single(pts, s.begin + split + 1, s.end, false, s.free_end, angle_increment, c, why)) {
       c.from_split = true;
+      out[count++] = c;
+    }
+    // Neither half a leg: the "junction" was noise on one leg's arc; the segment as a whole.
+    if (count == 0 && single(pts, s.begin, s.end, s.free_begin, s.free_end, angle_increment, c, why)) {
       out[count++] = c;
     }
   } else {

@@ -119,7 +119,14 @@ void LegTracker::predict_to(std::int64_t time_ns) noexcept {
     const double decay = t.hidden_last_step && k.occluded_velocity_decay_s > 0.0
                              ? std::exp(-dt / k.occluded_velocity_decay_s)
                              : 1.0;
-    const double accel = k.acceleration_sigma + k.acceleration_sigma_per_speed * t.kf.velocity().norm();
+    double accel = k.acceleration_sigma + k.acceleration_sigma_per_speed * t.kf.velocity().norm();
+    if (k.acceleration_sigma_max > k.acceleration_sigma) {
+      // Manoeuvre: innovations larger than the filter expects (a foot starting or ending a
+      // swing) raise the process noise towards acceleration_sigma_max; a consistent filter
+      // (NIS ~ 2, a standing or steadily moving foot) keeps the low one.
+      const double m = std::clamp((t.nis - 2.0) / k.maneuver_nis_span, 0.0, 1.0);
+      accel += (k.acceleration_sigma_max - k.acceleration_sigma) * m;
+    }
     t.kf.predict(dt, accel, decay);
   }
 }
@@ -252,6 +259,7 @@ void LegTracker::start_track(Side side, const LegCandidate& c, std::int64_t time
   t.confidence = config_.tracking.initial_confidence;
   t.last_seen_ns = time_ns;
   t.hidden_last_step = false;
+  t.nis = 2.0;
   ++out_.acquisitions;
 }
 
@@ -360,7 +368,10 @@ const LegTrackerOutput& LegTracker::step(std::int64_t time_ns, const ScanInput* 
     for (int side = 0; side < 2; ++side) {
       if (match_[side] < 0) continue;
       const LegCandidate& c = candidates_[static_cast<std::size_t>(match_[side])];
-      tracks_[side].kf.update(c.centre, c.sigma);
+      Track& tr = tracks_[side];
+      const double nis = tr.kf.mahalanobis2(c.centre, c.sigma);
+      tr.nis += k.maneuver_gain * (std::min(nis, 100.0) - tr.nis);
+      tr.kf.update(c.centre, c.sigma);
       used_[static_cast<std::size_t>(match_[side])] = true;
       seen_[side] = detected_[side] = true;
     }

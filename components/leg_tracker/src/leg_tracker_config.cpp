@@ -35,11 +35,15 @@ LegTrackerConfig parse_leg_tracker_config(const ConfigNode& node) {
   c.legs.point_sigma = l.get<double>("point_sigma");
   c.legs.max_fit_rms = l.get<double>("max_fit_rms");
   c.legs.straight_ratio = l.get<double>("straight_ratio");
+  c.legs.min_curvature_f = l.get<double>("min_curvature_f");
   c.legs.split_depth = l.get<double>("split_depth");
   const ConfigNode t = node.child("tracking");
   TrackingConfig& k = c.tracking;
   k.acceleration_sigma = t.get<double>("acceleration_sigma");
   k.acceleration_sigma_per_speed = t.get<double>("acceleration_sigma_per_speed");
+  k.acceleration_sigma_max = t.get<double>("acceleration_sigma_max");
+  k.maneuver_nis_span = t.get<double>("maneuver_nis_span");
+  k.maneuver_gain = t.get<double>("maneuver_gain");
   k.measurement_sigma = t.get<double>("measurement_sigma");
   k.fit_sigma = t.get<double>("fit_sigma");
   k.initial_velocity_sigma = t.get<double>("initial_velocity_sigma");
@@ -98,10 +102,16 @@ void validate(const LegTrackerConfig& c, const std::string& source) {
   v.in_range("tracker.legs.point_sigma", l.point_sigma, 1e-4, 0.2);
   v.in_range("tracker.legs.max_fit_rms", l.max_fit_rms, 1e-4, 0.2);
   v.in_range("tracker.legs.straight_ratio", l.straight_ratio, 0.0, 10.0);
+  v.in_range("tracker.legs.min_curvature_f", l.min_curvature_f, 0.0, 1000.0);
   v.in_range("tracker.legs.split_depth", l.split_depth, 0.001, 0.5);
   const auto& k = c.tracking;
   v.in_range("tracker.tracking.acceleration_sigma", k.acceleration_sigma, 0.01, 1000.0);
   v.in_range("tracker.tracking.acceleration_sigma_per_speed", k.acceleration_sigma_per_speed, 0.0, 1000.0);
+  if (k.acceleration_sigma_max != 0.0) {
+    v.in_range("tracker.tracking.acceleration_sigma_max", k.acceleration_sigma_max, k.acceleration_sigma, 1000.0);
+  }
+  v.in_range("tracker.tracking.maneuver_nis_span", k.maneuver_nis_span, 0.1, 1000.0);
+  v.in_range("tracker.tracking.maneuver_gain", k.maneuver_gain, 0.001, 1.0);
   v.in_range("tracker.tracking.measurement_sigma", k.measurement_sigma, 1e-4, 0.5);
   v.in_range("tracker.tracking.fit_sigma", k.fit_sigma, 1e-4, 0.5);
   v.in_range("tracker.tracking.initial_velocity_sigma", k.initial_velocity_sigma, 0.01, 100.0);

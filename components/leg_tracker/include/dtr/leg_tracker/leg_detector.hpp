@@ -7,6 +7,9 @@
 //  2. a segment wider than one leg but not wider than two touching legs is split at the
 //     junction: the interior maximum of the (smoothed) range that is at least split_depth
 //     deeper than both sides;
+//  2a. a segment cut at both ends by something nearer is the background seen through a gap
+//     (typically between the partner's two legs), not a leg: a leg hidden in part by the
+//     other leg is cut at one end only;
 //  3. each leg-sized part (min_width .. max_width, >= min_points) gets a circle fit with a
 //     prior on the radius, one outlier rejection pass (mixed pixels), and is kept when the
 //     radius, the residual and the curvature (the centre lies beyond the arc, the arc is not
@@ -53,6 +56,8 @@ struct LegCandidate {
 // Why a segment gave no candidate (for tests and diagnostics).
 enum class Rejection : std::uint8_t {
   kNone, kTooFewPoints, kTooNarrow, kTooWide, kFitFailed, kRadius, kResidual, kConcave, kStraight,
+  kBetweenOccluders,  // both ends cut by something nearer: the background seen through a gap
+  kNotCurved,         // a circle fits it no better than a line (min_curvature_f)
 };
 
 class LegDetector {
@@ -75,6 +80,7 @@ class LegDetector {
  private:
   bool single(const ScanPoint* pts, std::size_t b, std::size_t e, bool free_begin, bool free_end,
               double angle_increment, LegCandidate& out, Rejection& why) noexcept;
+  Rejection curved(const Eigen::Vector2d& centre, double radius, std::size_t n, bool wide) noexcept;
   bool width_estimate(const ScanPoint* pts, std::size_t b, std::size_t e, const Eigen::Vector2d& o,
                       double angle_increment, Eigen::Vector2d& centre, double& radius) const noexcept;
   bool fit_scratch(std::size_t n, const Eigen::Vector2d& sensor_origin, double r0, double r_sigma,

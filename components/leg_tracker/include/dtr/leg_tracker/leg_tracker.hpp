@@ -121,6 +121,7 @@ class LegTracker {
     double confidence = 0.0;
     std::int64_t last_seen_ns = 0;
     bool hidden_last_step = false;
+    double nis = 2.0;  // moving average of the normalised innovation squared (2 when consistent)
   };
   enum Side { kLeft = 0, kRight = 1 };
 

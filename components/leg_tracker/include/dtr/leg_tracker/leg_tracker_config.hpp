@@ -28,12 +28,16 @@ struct LegModelConfig {
   double point_sigma = 0.01;      // m, range noise of the points
   double max_fit_rms = 0.02;      // m, circle fit residual accepted
   double straight_ratio = 0.8;    // reject as straight when circle rms > ratio x line rms (wide segments)
+  double min_curvature_f = 12.0;  // the circle must beat a line by this F statistic (0: off)
   double split_depth = 0.025;     // m, depth of the junction between two touching legs
 };
 
 struct TrackingConfig {
-  double acceleration_sigma = 1.5;       // m/s^2/sqrt(Hz): white-noise acceleration of a leg at rest...
+  double acceleration_sigma = 1.0;       // m/s^2/sqrt(Hz): white-noise acceleration of a leg at rest...
   double acceleration_sigma_per_speed = 0.0;  // ...plus this per m/s of its speed (a swinging leg accelerates)
+  double acceleration_sigma_max = 3.0;   // manoeuvring (large innovations): up to this (0: off)
+  double maneuver_nis_span = 8.0;        // NIS above 2 by this much: the maximum
+  double maneuver_gain = 0.3;            // moving-average gain of the NIS per update
   double measurement_sigma = 0.0015;     // m, floor of a detection's position noise (from the arc's width)
   double fit_sigma = 0.006;              // m, noise of a detection from a circle fit (a partly hidden leg)
   double initial_velocity_sigma = 1.0;   // m/s
