@@ -111,6 +111,13 @@ int main(int argc, char** argv) {
   std::vector<lt::MountPose> mounts;
   for (const Sensor& s : sensors) mounts.push_back({s.mount.x, s.mount.y, s.mount.yaw});
   lt::LegTracker tracker(node.tracker, mounts, 1081);
+  // Baseline in the same run: only projecting the scans into the base frame and the dance
+  // area (the least any tracker of these scans does), timed the same way.
+  lt::ScanProjector projector(mounts, lt::Polygon(node.tracker.dance_area),
+                              node.tracker.segmentation.max_range, 1081);
+  std::vector<lt::ScanPoint> projected(2 * 1081);
+  std::vector<double> baseline_cpu_us;
+  std::size_t baseline_points = 0;
 
   sl::WaltzGaitParams gp;
   const sl::WaltzGait gait(gp, sl::WaltzGait::six_figure_lesson(repeats));
@@ -185,6 +192,15 @@ int main(int argc, char** argv) {
     std::int64_t time_ns = 0;
     for (std::size_t i = 0; i < n_inputs; ++i) time_ns = std::max(time_ns, lt::scan_mid_time_ns(inputs[i]));
     timespec cpu0{}, cpu1{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu0);
+    std::size_t np = 0;
+    for (std::size_t i = 0; i < n_inputs; ++i) {
+      np += projector.project(inputs[i], projected.data() + np, projected.size() - np);
+    }
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu1);
+    baseline_cpu_us.push_back(static_cast<double>(cpu1.tv_sec - cpu0.tv_sec) * 1e6 +
+                              static_cast<double>(cpu1.tv_nsec - cpu0.tv_nsec) * 1e-3);
+    baseline_points += np;
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu0);
     const auto c0 = std::chrono::steady_clock::now();
     const lt::LegTrackerOutput& o = tracker.step(time_ns, inputs, n_inputs);
@@ -295,6 +311,11 @@ int main(int argc, char** argv) {
               "max %.1f us (target < 500 us); wall clock: median %.1f us, p99 %.1f us\n",
               percentile(step_cpu_us, 0.5), percentile(step_cpu_us, 0.99), percentile(step_cpu_us, 1.0),
               percentile(step_us, 0.5), percentile(step_us, 0.99));
+  std::printf("baseline, projection only (the two scans into the dance area, %.0f points on average): "
+              "median %.1f us, p99 %.1f us; tracking costs %.1fx that\n",
+              baseline_cpu_us.empty() ? 0.0 : static_cast<double>(baseline_points) / baseline_cpu_us.size(),
+              percentile(baseline_cpu_us, 0.5), percentile(baseline_cpu_us, 0.99),
+              percentile(baseline_cpu_us, 0.5) > 0 ? percentile(step_cpu_us, 0.5) / percentile(baseline_cpu_us, 0.5) : 0.0);
   const char* methods[] = {"from the arc's width", "from a circle fit"};
   for (int i = 0; i < 2; ++i) {
     const DetStat& d = det[i];
