@@ -2,7 +2,10 @@
 // allow list (globs) into a new file, in the same order with the same log and publish
 // times, sequences, schemas and channel metadata; attaches files (e.g. the lesson plan).
 // Used to make small golden recordings out of a full lesson (tests/replay/golden).
-//   dtr_test_mcap_cut IN OUT --topics GLOBS [--end-offset S] [--attach FILE]...
+//   dtr_test_mcap_cut IN OUT --topics GLOBS [--start-offset S [--keep-before GLOBS]]
+//                     [--end-offset S] [--attach FILE]...
+// --keep-before: topics whose samples before the start are kept (latched state: gains, stop
+// requests), so the cut begins with what the components held at that time.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -19,18 +22,26 @@ int main(int argc, char** argv) {
   std::string in, out;
   std::vector<std::string> topics, attach;
   double end_offset = -1;
+  double start_offset = 0;
+  std::vector<std::string> keep_before;
   app.add_option("in", in)->required()->check(CLI::ExistingFile);
   app.add_option("out", out)->required();
   app.add_option("--topics", topics)->delimiter(',')->required();
   app.add_option("--end-offset", end_offset, "Seconds after the first message (default: all)");
+  app.add_option("--start-offset", start_offset, "Seconds after the first message (default: 0)");
+  app.add_option("--keep-before", keep_before, "Topics kept before the start offset")->delimiter(',');
   app.add_option("--attach", attach)->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   try {
     dtr::record::TopicFilter filter(topics, {});
+    dtr::record::TopicFilter latched(keep_before, {});
     dtr::mcap::McapReader r;
     r.open(in);
     dtr::mcap::McapWriter w;
-    w.open(out, dtr::mcap::WriterOptions{});
+    dtr::mcap::WriterOptions wo;
+    wo.zstd_level = 19;  // small files in the repository
+    wo.max_chunk_duration_ns = 10'000'000'000ull;
+    w.open(out, wo);
     for (const auto& f : attach) {
       std::ifstream s(f, std::ios::binary);
       std::stringstream b;
@@ -43,6 +54,8 @@ int main(int argc, char** argv) {
       if (first == 0) first = m.log_time;
       if (end_offset >= 0 && static_cast<double>(m.log_time - first) * 1e-9 > end_offset) return false;
       if (!filter.accepts(m.channel->topic)) return true;
+      const double at = static_cast<double>(m.log_time - first) * 1e-9;
+      if (at < start_offset && (keep_before.empty() || !latched.accepts(m.channel->topic))) return true;
       if (!ids.count(m.channel->id)) {
         const auto& s = r.schemas().at(m.channel->schema_id);
         ids[m.channel->id] = w.add_channel(w.add_schema(s.name, s.encoding, s.data), m.channel->topic,

@@ -6,6 +6,8 @@
 
 #include <signal.h>
 
+#include <cmath>
+#include <functional>
 #include <map>
 
 #include "dtr/mcap/mcap_reader.hpp"
@@ -77,6 +79,143 @@ TEST(ReplayGolden, ATamperedRecordingFailsNamingTimeTopicAndField) {
   EXPECT_EQ(run(replay({bad, "--regression"}), dir, 60, &out, &err), 1) << out << err;
   EXPECT_NE(out.find("regression: DIFFERENT: first difference at t="), std::string::npos) << out;
   EXPECT_NE(out.find("on dtr/coach/feedback, output #4 of core coach: field accuracy: recorded"), std::string::npos)
+      << out;
+}
+
+const std::string kAdmittanceGolden = std::string(DTR_SOURCE_DIR) + "/tests/replay/golden/admittance_lesson.mcap";
+
+// The simulated lesson (dtr-launch lesson, every component a process) through the admittance
+// and coach cores: every recorded output of both is reproduced exactly.
+TEST(ReplayGolden, TheSimulatedLessonThroughTheAdmittanceAndCoachCoresIsIdentical) {
+  ASSERT_TRUE(file_exists(kAdmittanceGolden)) << kAdmittanceGolden << " (tests/replay/golden/make_admittance_golden.sh)";
+  const std::string dir = temp_dir("golden-adm");
+  std::string out, err;
+  ASSERT_EQ(run(replay({kAdmittanceGolden, "--regression"}), dir, 120, &out, &err), 0) << out << err;
+  EXPECT_NE(out.find("regression: identical"), std::string::npos) << out;
+  EXPECT_NE(out.find("dtr/joints/command 10244"), std::string::npos) << out;
+  EXPECT_NE(out.find("dtr/couple/state 1025"), std::string::npos) << out;
+  EXPECT_NE(out.find("dtr/lesson/figure 7"), std::string::npos) << out;
+  EXPECT_NE(out.find("dtr/coach/gains 1"), std::string::npos) << out;
+  EXPECT_NE(err.find("lesson " + kAdmittanceGolden + " (attachment lesson.yaml)"), std::string::npos) << err;
+  // The admittance core alone.
+  ASSERT_EQ(run(replay({kAdmittanceGolden, "--regression", "--cores", "admittance"}), dir, 120, &out, &err), 0)
+      << out << err;
+  EXPECT_EQ(out.find("dtr/coach/gains"), std::string::npos) << out;
+}
+
+// Rewrites the n-th (1-based) sample of `topic` written by the admittance controller.
+template <typename T>
+void tamper(const std::string& in, const std::string& out, const std::string& topic, int n,
+            const std::function<void(T&)>& edit) {
+  int seen = 0;
+  rewrite(in, out, [&](const std::string& t, std::vector<std::uint8_t>& b, int) {
+    if (t != topic) return;
+    T m;
+    ASSERT_TRUE(tools::deserialize_payload(b.data(), b.size(), m));
+    if (m.header().source() != "admittance" || ++seen != n) return;
+    edit(m);
+    ASSERT_TRUE(tools::serialize_payload(m, b));
+  });
+}
+
+TEST(ReplayGolden, AChangedAdmittanceOutputIsReportedWithTimeTopicAndField) {
+  const std::string dir = temp_dir("golden-adm-bad");
+  std::string out, err;
+  const std::string bad_cmd = dir + "/bad_command.mcap";
+  tamper<msg::JointCommand>(kAdmittanceGolden, bad_cmd, "dtr/joints/command", 6000,
+                            [](msg::JointCommand& c) { c.velocity()[2] = std::nextafter(c.velocity()[2], 1e9); });
+  EXPECT_EQ(run(replay({bad_cmd, "--regression"}), dir, 120, &out, &err), 1) << out << err;
+  EXPECT_NE(out.find("regression: DIFFERENT: first difference at t="), std::string::npos) << out;
+  EXPECT_NE(out.find("on dtr/joints/command, output #6000 of core admittance: field velocity[2]: recorded"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("dtr/joints/command 5999"), std::string::npos) << out;  // identical before it
+
+  const std::string bad_couple = dir + "/bad_couple.mcap";
+  tamper<msg::CoupleState>(kAdmittanceGolden, bad_couple, "dtr/couple/state", 700,
+                           [](msg::CoupleState& c) { c.phase(c.phase() + 1e-9); });
+  EXPECT_EQ(run(replay({bad_couple, "--regression", "--cores", "admittance"}), dir, 120, &out, &err), 1)
+      << out << err;
+  EXPECT_NE(out.find("on dtr/couple/state, output #700 of core admittance: field phase: recorded"), std::string::npos)
+      << out;
+
+  // A changed input: the wrench of one step, and the step's command differs.
+  const std::string bad_wrench = dir + "/bad_wrench.mcap";
+  int n = 0;
+  rewrite(kAdmittanceGolden, bad_wrench, [&](const std::string& t, std::vector<std::uint8_t>& b, int) {
+    if (t != "dtr/ft/wrench" || ++n != 8000) return;
+    msg::Wrench w;
+    ASSERT_TRUE(tools::deserialize_payload(b.data(), b.size(), w));
+    w.force()[0] += 5.0;
+    ASSERT_TRUE(tools::serialize_payload(w, b));
+  });
+  EXPECT_EQ(run(replay({bad_wrench, "--regression", "--cores", "admittance"}), dir, 120, &out, &err), 1)
+      << out << err;
+  EXPECT_NE(out.find("on dtr/joints/command, output #"), std::string::npos) << out;
+  EXPECT_NE(out.find("field velocity["), std::string::npos) << out;
+}
+
+// Copies the golden lesson without the commands number [first, last) and without the
+// wrenches number [wfirst, wlast) (1-based, recording order).
+void drop(const std::string& out, int first, int last, int wfirst, int wlast) {
+  mcap::McapReader r;
+  r.open(kAdmittanceGolden);
+  mcap::McapWriter w;
+  w.open(out, mcap::WriterOptions{});
+  std::map<std::uint16_t, std::uint16_t> ids;
+  for (const auto& a : r.attachments()) w.add_attachment(a.name, a.media_type, a.log_time, a.create_time, a.data);
+  int commands = 0, wrenches = 0;
+  r.read([&](const mcap::MessageView& m) {
+    if (m.channel->topic == "dtr/joints/command" && ++commands >= first && commands < last) return true;
+    if (m.channel->topic == "dtr/ft/wrench" && ++wrenches >= wfirst && wrenches < wlast) return true;
+    if (!ids.count(m.channel->id)) {
+      const auto& s = r.schemas().at(m.channel->schema_id);
+      ids[m.channel->id] = w.add_channel(w.add_schema(s.name, s.encoding, s.data), m.channel->topic,
+                                         m.channel->message_encoding, m.channel->metadata);
+    }
+    w.write_message(ids[m.channel->id], m.sequence, m.log_time, m.publish_time, m.data, m.size);
+    return true;
+  });
+  ASSERT_TRUE(w.close());
+}
+
+TEST(ReplayGolden, LostAdmittanceCommandsAreReconstructedFromTheWrenchesOrNamed) {
+  const std::string dir = temp_dir("golden-adm-lost");
+  std::string out, err;
+  // Three commands lost by the recorder: the three unused wrench stamps between their
+  // neighbours are their steps; the rest is compared as usual.
+  drop(dir + "/lost.mcap", 3000, 3003, 0, 0);
+  ASSERT_EQ(run(replay({dir + "/lost.mcap", "--regression", "--cores", "admittance"}), dir, 120, &out, &err), 0)
+      << out << err;
+  EXPECT_NE(out.find("dtr/joints/command 10241"), std::string::npos) << out;
+  EXPECT_NE(err.find("3 whose command the recording lost"), std::string::npos) << err;
+  // Their wrenches lost too: which steps ran cannot be known; the core says so.
+  int first_wrench = 0;
+  std::int64_t stamp = 0;  // of command #3000 = its step's wrench
+  for (int pass = 0; pass < 2; ++pass) {
+    mcap::McapReader r;
+    r.open(kAdmittanceGolden);
+    int commands = 0, wrenches = 0;
+    r.read([&](const mcap::MessageView& m) {
+      tools::SampleHeaderView h;
+      if (!tools::read_sample_header(m.data, m.size, h)) return true;
+      if (pass == 0 && m.channel->topic == "dtr/joints/command" && ++commands == 3000) {
+        stamp = h.stamp_ns;
+        return false;
+      }
+      if (pass == 1 && m.channel->topic == "dtr/ft/wrench" && (++wrenches, h.stamp_ns == stamp)) {
+        first_wrench = wrenches;
+        return false;
+      }
+      return true;
+    });
+  }
+  ASSERT_GT(first_wrench, 0);
+  drop(dir + "/lost2.mcap", 3000, 3003, first_wrench, first_wrench + 1);
+  EXPECT_EQ(run(replay({dir + "/lost2.mcap", "--regression", "--cores", "admittance"}), dir, 120, &out, &err), 1)
+      << out << err;
+  EXPECT_NE(out.find("core admittance cannot replay this recording: the recording lost 3 dtr/joints/command"),
+            std::string::npos)
       << out;
 }
 

@@ -219,7 +219,7 @@ void AdmittanceRegressionCore::run_ready(std::uint64_t now_log, bool all, std::v
       }
       for (std::size_t i = 0; i < stamps.size(); ++i) {
         lost_steps_ += 1;
-        run_step(Scheduled{s.order, s.log_time, stamps[i], last_seq_ + 1}, true, out);
+        run_step(Scheduled{s.order, s.log_time, stamps[i], last_seq_ + 1}, true, out, false);
       }
     }
     run_step(s, have_wrench, out);
@@ -400,7 +400,8 @@ void AdmittanceRegressionCore::read_inputs_others(std::uint64_t before) {
   }
 }
 
-void AdmittanceRegressionCore::run_step(const Scheduled& s, bool wrench_step, std::vector<CoreOutput>& out) {
+void AdmittanceRegressionCore::run_step(const Scheduled& s, bool wrench_step, std::vector<CoreOutput>& out,
+                                        bool recorded_command) {
   read_inputs(s, s.seq % decimation_ == 0);
   if (wrench_step) {
     auto it = wrenches_.find(s.t);
@@ -414,11 +415,12 @@ void AdmittanceRegressionCore::run_step(const Scheduled& s, bool wrench_step, st
   core_->step(in_, out_);
   ++steps_;
   last_seq_ = s.seq;
-  publish(s.t, s.seq, out);
+  publish(s.t, s.seq, out, recorded_command);
 }
 
 // The node's step(): what it writes after core_->step(), in its order.
-void AdmittanceRegressionCore::publish(std::int64_t t, std::uint64_t step_seq, std::vector<CoreOutput>& out) {
+void AdmittanceRegressionCore::publish(std::int64_t t, std::uint64_t step_seq, std::vector<CoreOutput>& out,
+                                       bool command) {
   auto emit = [&](const char* topic, auto& sample) {
     sample.header().source(kSource);
     CoreOutput o;
@@ -434,7 +436,7 @@ void AdmittanceRegressionCore::publish(std::int64_t t, std::uint64_t step_seq, s
     cmd.torque()[i] = out_.drive_torque[i];
   }
   cmd.stop(out_.stop_flag);
-  emit(topics::kJointCommand.name, cmd);
+  if (command) emit(topics::kJointCommand.name, cmd);  // not for a step whose command the recording lost
 
   for (std::size_t i = 0; i < out_.events.size(); ++i) {
     const FigureEventData& e = out_.events[i];

@@ -139,7 +139,7 @@ class AdmittanceRegressionCore : public RegressionCore {
     admittance::Axes kf{};
   };
   void run_ready(std::uint64_t now_log, bool all, std::vector<CoreOutput>& out);
-  void run_step(const Scheduled& s, bool wrench_step, std::vector<CoreOutput>& out);
+  void run_step(const Scheduled& s, bool wrench_step, std::vector<CoreOutput>& out, bool recorded_command = true);
   void read_inputs(const Scheduled& s, bool couple_step);
   void read_inputs_others(std::uint64_t before_order);  // wrench rejections, gains, legs, stops
   // The joint state a couple-state step used (by its recorded x_dot); takes up to it.
@@ -149,7 +149,7 @@ class AdmittanceRegressionCore : public RegressionCore {
   long latest_joints(std::size_t end) const;
   static constexpr std::size_t kJointHistory = 8;
   void use_wrench(const WrenchData& w);
-  void publish(std::int64_t t, std::uint64_t step_seq, std::vector<CoreOutput>& out);
+  void publish(std::int64_t t, std::uint64_t step_seq, std::vector<CoreOutput>& out, bool command);
 
   AdmittanceSetup setup_;
   std::unique_ptr<admittance::AdmittanceCore> core_;
