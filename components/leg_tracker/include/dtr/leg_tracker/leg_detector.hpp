@@ -12,8 +12,9 @@
 //     other leg is cut at one end only;
 //  3. each leg-sized part (min_width .. max_width, >= min_points) gets a circle fit with a
 //     prior on the radius, one outlier rejection pass (mixed pixels), and is kept when the
-//     radius, the residual and the curvature (the centre lies beyond the arc, the arc is not
-//     straighter than a line) look like a leg. The initial circle: when both ends of the arc
+//     radius, the residual and the curvature (the centre lies beyond the arc and within reach
+//     of its points, a circle fits significantly better than a line: F >= min_curvature_f)
+//     look like a leg; with both ends free, narrower than min_radius is no leg. The initial circle: when both ends of the arc
 //     are silhouette edges, from its angular width 2a (R = D sin a, D the centre's distance;
 //     the ranges give D in closed form, r_i = D g_i(a, phi_i)); otherwise a geometric fit.
 //     Then the maximum-likelihood fit in range space (fit_circle_rays): no bias from the
