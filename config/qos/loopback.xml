@@ -47,6 +47,17 @@
           <transport_id>dtr_udp_loopback</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
+        <!-- Fast DDS statistics (libfastrtps 2.9 of Debian is built with FASTDDS_STATISTICS):
+             the DataWriters eProsima's Fast DDS Monitor reads; docs/tools.md. The per-sample
+             HISTORY_LATENCY_TOPIC and NETWORK_LATENCY_TOPIC are left out (1 kHz streams). -->
+        <propertiesPolicy>
+          <properties>
+            <property>
+              <name>fastdds.statistics</name>
+              <value>PUBLICATION_THROUGHPUT_TOPIC;SUBSCRIPTION_THROUGHPUT_TOPIC;RTPS_SENT_TOPIC;RTPS_LOST_TOPIC;HEARTBEAT_COUNT_TOPIC;ACKNACK_COUNT_TOPIC;NACKFRAG_COUNT_TOPIC;GAP_COUNT_TOPIC;DATA_COUNT_TOPIC;RESENT_DATAS_TOPIC;SAMPLE_DATAS_TOPIC;PDP_PACKETS_TOPIC;EDP_PACKETS_TOPIC;DISCOVERY_TOPIC;PHYSICAL_DATA_TOPIC</value>
+            </property>
+          </properties>
+        </propertiesPolicy>
       </rtps>
     </participant>
 

@@ -6,6 +6,18 @@
 
 #include <signal.h>
 
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+
+#include <chrono>
+#include <fstream>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
 #include "dtr/common/dds.hpp"
 #include "dtr/tools/json_parser.hpp"
 #include "dtr/tools/value.hpp"
@@ -202,6 +214,59 @@ TEST(MonitorProcess, HelpAndUsageErrors) {
   EXPECT_EQ(run({bin("dtr-monitor"), "--domain", "999", "list"}, dir, 30, &out, &err), 2);
   EXPECT_EQ(run({bin("dtr-monitor"), "echo", "x/y", "--timeout", "0.5"}, dir, 30, &out, &err), 1);
   EXPECT_NE(err.find("not in the topic table"), std::string::npos) << err;
+}
+
+
+// Fast DDS statistics (for eProsima's Fast DDS Monitor): a participant made from our profile
+// (as every executable makes it) announces the statistics DataWriters; another participant
+// discovers them by their topic names. Both shipped profiles carry the property.
+TEST(MonitorStatistics, OurParticipantsAnnounceTheFastDdsStatisticsWriters) {
+  namespace fdds = eprosima::fastdds::dds;
+  struct Listener : fdds::DomainParticipantListener {
+    std::mutex m;
+    std::set<std::string> topics;
+    void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& i) override {
+      std::lock_guard<std::mutex> g(m);
+      topics.insert(i.info.topicName().to_string());
+    }
+  } listener;
+  const int domain = test_domain(27);
+  DdsOptions o;
+  o.domain = domain;
+  o.qos_file = loopback_qos();
+  o.name = "statistics-test";
+  Participant ours(o);  // loads the profiles
+  fdds::DomainParticipantQos q;
+  ASSERT_EQ(fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile("dtr_participant", q),
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  const std::string* value = nullptr;
+  for (const auto& p : q.properties().properties()) {
+    if (p.name() == "fastdds.statistics") value = &p.value();
+  }
+  ASSERT_NE(value, nullptr) << "config/qos/loopback.xml: no fastdds.statistics property";
+  q.properties().properties().clear();  // the observer itself publishes no statistics
+  fdds::DomainParticipant* observer =
+      fdds::DomainParticipantFactory::get_instance()->create_participant(domain, q, &listener);
+  ASSERT_NE(observer, nullptr);
+  std::set<std::string> seen;
+  for (int i = 0; i < 100 && seen.size() < 15; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    std::lock_guard<std::mutex> g(listener.m);
+    seen = listener.topics;
+  }
+  observer->set_listener(nullptr);
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(observer);
+  for (const char* t : {"_fastdds_statistics_publication_throughput", "_fastdds_statistics_rtps_sent",
+                        "_fastdds_statistics_discovered_entity", "_fastdds_statistics_physical_data"}) {
+    EXPECT_TRUE(seen.count(t)) << t << " not announced; " << seen.size() << " topic(s) seen";
+  }
+  EXPECT_FALSE(seen.count("_fastdds_statistics_history2history_latency"));  // left out on purpose
+  // The robot profile: the same property (its participant needs the board's address).
+  std::ifstream f(std::string(DTR_CONFIG_DIR) + "/qos/robot.xml");
+  std::stringstream b;
+  b << f.rdbuf();
+  EXPECT_NE(b.str().find("<name>fastdds.statistics</name>"), std::string::npos);
+  EXPECT_NE(b.str().find("PUBLICATION_THROUGHPUT_TOPIC;"), std::string::npos);
 }
 
 }  // namespace
