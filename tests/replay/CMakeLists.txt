@@ -19,8 +19,10 @@ dtr_add_test(replay_core SOURCES replay_core_test.cpp DEPS dtr::replay_core dtr:
   LABELS tools TIMEOUT 60)
 target_include_directories(test_replay_core PRIVATE ${DTR_REPLAY_TEST_INCLUDES})
 
+# TIMEOUT: the golden simulated lesson through the admittance core takes ~0.2 s per run in a
+# release build and ~35 s under ASan + UBSan (Debug): about 250 s for the whole test there.
 dtr_add_test(replay_process SOURCES replay_process_test.cpp DEPS dtr::mcap dtr::dds_tools
-  LABELS tools TIMEOUT 300)
+  LABELS tools TIMEOUT 900)
 target_include_directories(test_replay_process PRIVATE ${DTR_REPLAY_TEST_INCLUDES})
 add_dependencies(test_replay_process dtr-replay dtr-record dtr-monitor dtr_test_publisher dtr_test_lesson
                  dtr_test_mcap_cut)

@@ -118,32 +118,34 @@ void tamper(const std::string& in, const std::string& out, const std::string& to
   });
 }
 
+// (The changes sit early in the lesson, but in the first figure: the run stops at the first
+// difference, which keeps this test short under the sanitizers.)
 TEST(ReplayGolden, AChangedAdmittanceOutputIsReportedWithTimeTopicAndField) {
   const std::string dir = temp_dir("golden-adm-bad");
   std::string out, err;
   const std::string bad_cmd = dir + "/bad_command.mcap";
-  tamper<msg::JointCommand>(kAdmittanceGolden, bad_cmd, "dtr/joints/command", 6000,
+  tamper<msg::JointCommand>(kAdmittanceGolden, bad_cmd, "dtr/joints/command", 3500,
                             [](msg::JointCommand& c) { c.velocity()[2] = std::nextafter(c.velocity()[2], 1e9); });
   EXPECT_EQ(run(replay({bad_cmd, "--regression"}), dir, 120, &out, &err), 1) << out << err;
   EXPECT_NE(out.find("regression: DIFFERENT: first difference at t="), std::string::npos) << out;
-  EXPECT_NE(out.find("on dtr/joints/command, output #6000 of core admittance: field velocity[2]: recorded"),
+  EXPECT_NE(out.find("on dtr/joints/command, output #3500 of core admittance: field velocity[2]: recorded"),
             std::string::npos)
       << out;
-  EXPECT_NE(out.find("dtr/joints/command 5999"), std::string::npos) << out;  // identical before it
+  EXPECT_NE(out.find("dtr/joints/command 3499"), std::string::npos) << out;  // identical before it
 
   const std::string bad_couple = dir + "/bad_couple.mcap";
-  tamper<msg::CoupleState>(kAdmittanceGolden, bad_couple, "dtr/couple/state", 700,
+  tamper<msg::CoupleState>(kAdmittanceGolden, bad_couple, "dtr/couple/state", 360,
                            [](msg::CoupleState& c) { c.phase(c.phase() + 1e-9); });
   EXPECT_EQ(run(replay({bad_couple, "--regression", "--cores", "admittance"}), dir, 120, &out, &err), 1)
       << out << err;
-  EXPECT_NE(out.find("on dtr/couple/state, output #700 of core admittance: field phase: recorded"), std::string::npos)
+  EXPECT_NE(out.find("on dtr/couple/state, output #360 of core admittance: field phase: recorded"), std::string::npos)
       << out;
 
   // A changed input: the wrench of one step, and the step's command differs.
   const std::string bad_wrench = dir + "/bad_wrench.mcap";
   int n = 0;
   rewrite(kAdmittanceGolden, bad_wrench, [&](const std::string& t, std::vector<std::uint8_t>& b, int) {
-    if (t != "dtr/ft/wrench" || ++n != 8000) return;
+    if (t != "dtr/ft/wrench" || ++n != 4000) return;
     msg::Wrench w;
     ASSERT_TRUE(tools::deserialize_payload(b.data(), b.size(), w));
     w.force()[0] += 5.0;
