@@ -4,6 +4,8 @@
 // missing and extra outputs are reported, a truncated recording is compared up to its end.
 #include <gtest/gtest.h>
 
+#include "dtr/tools/sample_header.hpp"
+
 #include <cstdio>
 #include <fstream>
 
@@ -177,6 +179,82 @@ RegressionResult run_fake(const std::string& path) {
   cores.push_back(std::make_unique<FakeCore>());
   RegressionRunner runner(std::move(cores), {"header.seq", "header.source", "student_id"});
   return runner.run(reader);
+}
+
+// A core like the admittance adapter: holds its outputs back until the end (finish), owns
+// only the samples of one source, may never run, may give up (problem).
+class HoldingCore : public FakeCore {
+ public:
+  explicit HoldingCore(bool give_up_at_2 = false) : give_up_(give_up_at_2) {}
+  void feed(const std::string& t, std::uint64_t l, const std::uint8_t* d, std::size_t n,
+            std::vector<CoreOutput>& out) override {
+    std::vector<CoreOutput> now;
+    FakeCore::feed(t, l, d, n, now);
+    for (auto& o : now) held_.push_back(std::move(o));
+    if (give_up_ && held_.size() == 2) problem_ = "gave up at the second figure";
+    ran_ = true;
+    (void)out;
+  }
+  void finish(std::vector<CoreOutput>& out) override {
+    for (auto& o : held_) out.push_back(std::move(o));
+    held_.clear();
+  }
+  bool own_output(const std::string&, const std::uint8_t* d, std::size_t n) const override {
+    tools::SampleHeaderView h;
+    return tools::read_sample_header(d, n, h) && h.source == "dtr-coach";
+  }
+  bool ran() const noexcept override { return ran_; }
+  const std::string& problem() const noexcept override { return problem_; }
+
+ private:
+  bool give_up_;
+  bool ran_ = false;
+  std::vector<CoreOutput> held_;
+  std::string problem_;
+};
+
+RegressionResult run_holding(const std::string& path, bool give_up = false) {
+  mcap::McapReader reader;
+  reader.open(path);
+  std::vector<std::unique_ptr<RegressionCore>> cores;
+  cores.push_back(std::make_unique<HoldingCore>(give_up));
+  RegressionRunner runner(std::move(cores), {"header.seq", "header.source", "student_id"});
+  return runner.run(reader);
+}
+
+TEST(RegressionRunner, OtherWritersHeldBackOutputsCoresThatNeverRanAndProblems) {
+  const std::string dir = testing::temp_dir("regr-hold");
+  // Outputs held back to the end are compared then; another writer's samples are not outputs.
+  const std::string l = lesson(dir, 4, [](int k, msg::CoachFeedback& f, bool&) {
+    if (k == 1) f.header().source("someone-else");
+  });
+  RegressionResult r = run_holding(l);
+  EXPECT_FALSE(r.identical);  // figure 1's output is now missing from the recording
+  EXPECT_NE(r.difference.find("output #2 of core fake: field header.stamp_ns"), std::string::npos) << r.difference;
+  EXPECT_EQ(r.skipped_other, 2u);  // the start-up feedback (source the-node) and figure 1's
+  const std::string ok = lesson(dir, 4, [](int, msg::CoachFeedback&, bool&) {});
+  r = run_holding(ok);
+  EXPECT_TRUE(r.identical) << r.difference;
+  EXPECT_EQ(r.compared, 4u);
+  // A core given nothing to run on: its recorded outputs are noted, not a difference.
+  {
+    Recorder rec(dir + "/only-outputs.mcap");
+    msg::CoachFeedback f = FakeCore::feedback(3, 5);
+    f.header().source("dtr-coach");
+    rec.add("dtr/coach/feedback", f, 1000);
+    rec.close();
+  }
+  r = run_holding(dir + "/only-outputs.mcap");
+  EXPECT_TRUE(r.identical) << r.difference;
+  ASSERT_EQ(r.notes.size(), 1u);
+  EXPECT_NE(r.notes[0].find("1 recorded output(s) on dtr/coach/feedback not compared"), std::string::npos)
+      << r.notes[0];
+  // A core that cannot replay the recording stops the run with its reason.
+  r = run_holding(ok, true);
+  EXPECT_FALSE(r.identical);
+  EXPECT_NE(r.difference.find("core fake cannot replay this recording: gave up at the second figure"),
+            std::string::npos)
+      << r.difference;
 }
 
 TEST(RegressionRunner, IdenticalOutputsPass) {
