@@ -35,14 +35,17 @@
           <transport_id>dtr_udp_robot</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
-        <!-- Fast DDS statistics (libfastrtps 2.9 of Debian is built with FASTDDS_STATISTICS):
-             the DataWriters eProsima's Fast DDS Monitor reads; docs/tools.md. The per-sample
-             HISTORY_LATENCY_TOPIC and NETWORK_LATENCY_TOPIC are left out (1 kHz streams). -->
+        <!-- Fast DDS statistics (libfastrtps 2.9 of Debian is built with FASTDDS_STATISTICS) for
+             eProsima's Fast DDS Monitor: the entity graph (DISCOVERY) and each participant's
+             host, user and process (PHYSICAL_DATA) only. The packet and count topics are written
+             from inside Fast DDS's send path: with them, deleting a participant deadlocked
+             (StatisticsParticipantImpl::on_edp_packet against StatefulWriter's mutex), and a
+             component that cannot stop cleanly was SIGKILLed by the launcher. docs/tools.md. -->
         <propertiesPolicy>
           <properties>
             <property>
               <name>fastdds.statistics</name>
-              <value>PUBLICATION_THROUGHPUT_TOPIC;SUBSCRIPTION_THROUGHPUT_TOPIC;RTPS_SENT_TOPIC;RTPS_LOST_TOPIC;HEARTBEAT_COUNT_TOPIC;ACKNACK_COUNT_TOPIC;NACKFRAG_COUNT_TOPIC;GAP_COUNT_TOPIC;DATA_COUNT_TOPIC;RESENT_DATAS_TOPIC;SAMPLE_DATAS_TOPIC;PDP_PACKETS_TOPIC;EDP_PACKETS_TOPIC;DISCOVERY_TOPIC;PHYSICAL_DATA_TOPIC</value>
+              <value>DISCOVERY_TOPIC;PHYSICAL_DATA_TOPIC</value>
             </property>
           </properties>
         </propertiesPolicy>

@@ -249,24 +249,30 @@ TEST(MonitorStatistics, OurParticipantsAnnounceTheFastDdsStatisticsWriters) {
       fdds::DomainParticipantFactory::get_instance()->create_participant(domain, q, &listener);
   ASSERT_NE(observer, nullptr);
   std::set<std::string> seen;
-  for (int i = 0; i < 100 && seen.size() < 15; ++i) {
+  for (int i = 0; i < 100 && !(seen.count("_fastdds_statistics_discovered_entity") &&
+                                seen.count("_fastdds_statistics_physical_data"));
+       ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     std::lock_guard<std::mutex> g(listener.m);
     seen = listener.topics;
   }
   observer->set_listener(nullptr);
   fdds::DomainParticipantFactory::get_instance()->delete_participant(observer);
-  for (const char* t : {"_fastdds_statistics_publication_throughput", "_fastdds_statistics_rtps_sent",
-                        "_fastdds_statistics_discovered_entity", "_fastdds_statistics_physical_data"}) {
+  for (const char* t : {"_fastdds_statistics_discovered_entity", "_fastdds_statistics_physical_data"}) {
     EXPECT_TRUE(seen.count(t)) << t << " not announced; " << seen.size() << " topic(s) seen";
   }
-  EXPECT_FALSE(seen.count("_fastdds_statistics_history2history_latency"));  // left out on purpose
+  // Left out on purpose: the per-sample latencies (1 kHz streams) and the packet/count topics
+  // written from Fast DDS's send path (they deadlocked participant deletion).
+  for (const char* t : {"_fastdds_statistics_history2history_latency", "_fastdds_statistics_rtps_sent",
+                        "_fastdds_statistics_edp_packets", "_fastdds_statistics_pdp_packets"}) {
+    EXPECT_FALSE(seen.count(t)) << t;
+  }
   // The robot profile: the same property (its participant needs the board's address).
   std::ifstream f(std::string(DTR_CONFIG_DIR) + "/qos/robot.xml");
   std::stringstream b;
   b << f.rdbuf();
   EXPECT_NE(b.str().find("<name>fastdds.statistics</name>"), std::string::npos);
-  EXPECT_NE(b.str().find("PUBLICATION_THROUGHPUT_TOPIC;"), std::string::npos);
+  EXPECT_NE(b.str().find("<value>DISCOVERY_TOPIC;PHYSICAL_DATA_TOPIC</value>"), std::string::npos);
 }
 
 }  // namespace
