@@ -32,7 +32,8 @@ boards:
     processes:
       - name: record
         command: ${BIN}/dtr-record
-        args: [--domain, "${DOMAIN}", --qos, "${QOS}", -o, "${OUT}/lesson.mcap"]
+        args: [--domain, "${DOMAIN}", --qos, "${QOS}", -o, "${OUT}/lesson.mcap",
+               --attach, "${LESSON}", --attach, "${CONFIG}/coach.yaml"]   # dtr-replay --regression reads them
         optional: true          # the lesson runs without a recorder
         required: false
         stop_timeout_s: 10      # it closes the MCAP file (summary, indexes)
