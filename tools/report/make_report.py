@@ -153,7 +153,8 @@ def main():
     figures = read_csv(os.path.join(data, "figures.csv"))
     couple = read_csv(os.path.join(data, "couple.csv"))
     gains = read_csv(os.path.join(data, "gains.csv"))
-    stops_csv = [r for r in read_csv(os.path.join(data, "stops.csv")) if r.get("active") == "1"]
+    stops_csv = [r for r in read_csv(os.path.join(data, "stops.csv"))
+                 if r.get("active") == "1" and r.get("during_lesson", "1") != "0"]
     starts = [float(r["t_s"]) for r in figures if r.get("kind") == "start"]
     t0 = starts[0] if starts else 0.0
     scripted = scenario_stops(summary.get("scenario", ""))

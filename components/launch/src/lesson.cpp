@@ -316,6 +316,7 @@ int lesson(const LessonOptions& o) {
       }
       if (result_since >= 0.0 && el - result_since >= kShowResultS) {
         ended_ok = true;
+        observer.mark_ending();
         sup.request_stop("the lesson ended");
         return;
       }

@@ -55,7 +55,7 @@ LessonObserver::LessonObserver(const DdsOptions& dds, const std::string& dir, un
   open(f_truth_, "truth.csv",
        "t_s,sim_time_s,robot_x,robot_y,robot_phi,robot_vx,robot_vy,robot_wz,student_x,student_y,student_phi,"
        "student_vx,student_vy,student_wz,force_x,force_y,moment_z,left_x,left_y,right_x,right_y,figure,figure_index");
-  open(f_stops_, "stops.csv", "t_s,source,active,reason,detail");
+  open(f_stops_, "stops.csv", "t_s,source,active,reason,detail,during_lesson");
   open(f_gains_, "gains.csv", "t_s,student,kd_x,kd_y,kd_phi,kf_x,kf_y,kf_phi,adaptive");
 }
 
@@ -167,9 +167,11 @@ void LessonObserver::loop() noexcept {
       for (char& c : detail)
         if (c == ',' || c == '\n') c = ';';
       f_stops_ << num(t(sr.header().stamp_ns())) << ',' << sr.header().source().to_string() << ','
-               << (sr.active() ? 1 : 0) << ',' << stop_reason_name(sr.reason()) << ',' << detail << '\n';
+               << (sr.active() ? 1 : 0) << ',' << stop_reason_name(sr.reason()) << ',' << detail << ','
+               << (ending_.load() ? 0 : 1) << '\n';
       std::lock_guard<std::mutex> l(m_);
-      if (sr.active()) {
+      // The stops of the components going down after the lesson are recorded, not counted.
+      if (sr.active() && !ending_.load()) {
         ++p_.stops;
         p_.last_stop = sr.header().source().to_string() + ": " + stop_reason_name(sr.reason()) +
                        (detail.empty() ? "" : " (" + detail + ")");

@@ -45,6 +45,8 @@ class LessonObserver {
   // STOP_OPERATOR, detail "reset: ..."), which clears the latched stops of the controller and
   // the servo once their cause is gone. Thread-safe.
   void reset(const std::string& why);
+  // The lesson is over and everything is being stopped: later stop requests are shutdown's.
+  void mark_ending() noexcept { ending_.store(true); }
   unsigned resets() const noexcept { return resets_.load(); }
 
  private:
@@ -61,6 +63,7 @@ class LessonObserver {
   Writer<msg::StopRequest> stop_writer_;
   std::mutex writer_m_;
   std::atomic<unsigned> resets_{0};
+  std::atomic<bool> ending_{false};
   std::ofstream f_figures_, f_feedback_, f_couple_, f_truth_, f_stops_, f_gains_;
   unsigned planned_;
   std::int64_t period_ns_;
