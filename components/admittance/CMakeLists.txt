@@ -7,7 +7,7 @@ dtr_add_library(admittance_core
           src/gain_rate_limiter.cpp src/command_limiter.cpp src/motion_generator.cpp
           src/partner_safety.cpp src/stop_ramp.cpp src/stop_manager.cpp
           src/partner_estimator.cpp src/stability_guard.cpp src/torque_law.cpp
-          src/admittance_core.cpp src/offline_trace.cpp
+          src/admittance_core.cpp src/offline_trace.cpp src/output_messages.cpp
   PUBLIC_DEPS dtr::figure_db dtr::common Eigen3::Eigen)
 
 dtr_add_executable(admittance

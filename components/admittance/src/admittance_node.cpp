@@ -13,6 +13,7 @@
 
 #include "admittance_commands.hpp"
 #include "dtr/admittance/admittance_core.hpp"
+#include "dtr/admittance/output_messages.hpp"
 #include "dtr/common/dds.hpp"
 #include "dtr/common/health_reporter.hpp"
 #include "dtr/common/lifecycle.hpp"
@@ -214,28 +215,13 @@ class AdmittanceNode : public Component {
     core_->step(inputs_, out_);
     ++steps_;
 
-    msg::JointCommand& cmd = command_msg_;
-    cmd.header().stamp_ns(t);
-    cmd.mode(out_.mode);
-    for (std::size_t i = 0; i < kAxes; ++i) {
-      cmd.velocity()[i] = out_.drive_velocity[i];
-      cmd.torque()[i] = out_.drive_torque[i];
-    }
-    cmd.stop(out_.stop_flag);
-    count_error(command_w_.write(cmd));
+    fill_joint_command(out_, t, command_msg_);
+    count_error(command_w_.write(command_msg_));
 
     for (std::size_t i = 0; i < out_.events.size(); ++i) {
       const FigureEventData& e = out_.events[i];
-      msg::FigureEvent& m = figure_msg_;
-      m.header().stamp_ns(t);
-      m.kind(e.kind);
-      m.figure(e.figure);
-      m.figure_index(e.figure_index);
-      m.practice_index(e.practice_index);
-      m.beat(e.beat);
-      m.bar(e.bar);
-      m.duration_s(e.duration_s);
-      count_error(figure_w_.write(m));
+      fill_figure_event(e, t, figure_msg_);
+      count_error(figure_w_.write(figure_msg_));
       if (e.kind == msg::FIGURE_START) {
         spdlog::info("dtr-admittance: figure {} ({}, practice {}) starts", e.figure_index,
                      figure_name(e.figure), e.practice_index);
@@ -245,12 +231,8 @@ class AdmittanceNode : public Component {
     }
 
     if (out_.publish_stop) {
-      msg::StopRequest& s = stop_out_msg_;
-      s.header().stamp_ns(t);
-      s.active(out_.stop_active);
-      s.reason(out_.stop_reason);
-      s.detail(eprosima::fastrtps::fixed_string<127>(out_.stop_detail.data()));
-      count_error(stop_w_.write(s));
+      fill_stop_request(out_, t, stop_out_msg_);
+      count_error(stop_w_.write(stop_out_msg_));
       if (out_.stop_active) {
         spdlog::error("dtr-admittance: stop: {}: {}", stop_reason_name(out_.stop_reason),
                       out_.stop_detail.data());
@@ -279,22 +261,8 @@ class AdmittanceNode : public Component {
 
     if (++decimation_ >= cfg_.output.couple_state_decimation) {
       decimation_ = 0;
-      msg::CoupleState& c = couple_msg_;
-      c.header().stamp_ns(t);
-      for (std::size_t i = 0; i < kAxes; ++i) {
-        c.xd_dot()[i] = out_.xd_dot[i];
-        c.x_dot()[i] = out_.x_dot[i];
-        c.kd()[i] = out_.kd[i];
-        c.kf()[i] = out_.kf[i];
-      }
-      for (std::size_t i = 0; i < kForceAxes; ++i) {
-        c.fi()[i] = out_.fi[i];
-        c.fd()[i] = out_.fd[i];
-      }
-      c.figure(out_.figure);
-      c.figure_index(out_.figure_index);
-      c.phase(out_.phase);
-      count_error(couple_w_.write(c));
+      fill_couple_state(out_, t, couple_msg_);
+      count_error(couple_w_.write(couple_msg_));
     }
 
     const CoreCounters& k = core_->counters();
@@ -344,15 +312,8 @@ class AdmittanceNode : public Component {
   }
 
   void publish_command(std::int64_t t) noexcept {
-    msg::JointCommand& cmd = command_msg_;
-    cmd.header().stamp_ns(t);
-    cmd.mode(out_.mode);
-    for (std::size_t i = 0; i < kAxes; ++i) {
-      cmd.velocity()[i] = out_.drive_velocity[i];
-      cmd.torque()[i] = out_.drive_torque[i];
-    }
-    cmd.stop(out_.stop_flag);
-    count_error(command_w_.write(cmd));
+    fill_joint_command(out_, t, command_msg_);
+    count_error(command_w_.write(command_msg_));
   }
 
   // Steps per second over the last health period.

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "dtr/admittance/admittance_core.hpp"
+#include "dtr/admittance/output_messages.hpp"
 #include "dtr/common/message_validation.hpp"
 #include "dtr/common/robot_model.hpp"
 #include "dtr/common/topics.hpp"
@@ -428,59 +429,30 @@ void AdmittanceRegressionCore::publish(std::int64_t t, std::uint64_t step_seq, s
     if (tools::serialize_payload(sample, o.payload)) out.push_back(std::move(o));
   };
   msg::JointCommand& cmd = cmd_msg_;
-  cmd.header().stamp_ns(t);
+  admittance::fill_joint_command(out_, t, cmd);
   cmd.header().seq(step_seq);
-  cmd.mode(out_.mode);
-  for (std::size_t i = 0; i < kAxes; ++i) {
-    cmd.velocity()[i] = out_.drive_velocity[i];
-    cmd.torque()[i] = out_.drive_torque[i];
-  }
-  cmd.stop(out_.stop_flag);
   if (command) emit(topics::kJointCommand.name, cmd);  // not for a step whose command the recording lost
 
   for (std::size_t i = 0; i < out_.events.size(); ++i) {
     const FigureEventData& e = out_.events[i];
     msg::FigureEvent& m = figure_msg_;
-    m.header().stamp_ns(t);
+    admittance::fill_figure_event(e, t, m);
     m.header().seq(++event_seq_);
-    m.kind(e.kind);
-    m.figure(e.figure);
-    m.figure_index(e.figure_index);
-    m.practice_index(e.practice_index);
-    m.beat(e.beat);
-    m.bar(e.bar);
-    m.duration_s(e.duration_s);
     emit(topics::kFigureEvent.name, m);
   }
 
   if (out_.publish_stop) {
     msg::StopRequest& s = stop_msg_;
-    s.header().stamp_ns(t);
+    admittance::fill_stop_request(out_, t, s);
     s.header().seq(++stop_seq_);
-    s.active(out_.stop_active);
-    s.reason(out_.stop_reason);
-    s.detail(eprosima::fastrtps::fixed_string<127>(out_.stop_detail.data()));
     emit(topics::kStop.name, s);
   }
 
   // The node counts its steps from its start: step number = the command's seq.
   if (step_seq % decimation_ == 0 && (!finishing_ || couple_recorded_)) {
     msg::CoupleState& c = couple_msg_;
-    c.header().stamp_ns(t);
+    admittance::fill_couple_state(out_, t, c);
     c.header().seq(step_seq / decimation_);
-    for (std::size_t i = 0; i < kAxes; ++i) {
-      c.xd_dot()[i] = out_.xd_dot[i];
-      c.x_dot()[i] = out_.x_dot[i];
-      c.kd()[i] = out_.kd[i];
-      c.kf()[i] = out_.kf[i];
-    }
-    for (std::size_t i = 0; i < kForceAxes; ++i) {
-      c.fi()[i] = out_.fi[i];
-      c.fd()[i] = out_.fd[i];
-    }
-    c.figure(out_.figure);
-    c.figure_index(out_.figure_index);
-    c.phase(out_.phase);
     emit(topics::kCoupleState.name, c);
   }
 }
