@@ -289,6 +289,10 @@ class AdmittanceNode : public Component {
   // robot is never left moving; inputs keep being read so the core sees fresh data.
   void shutdown_ramp() noexcept {
     spdlog::info("dtr-admittance: shutting down: ramping to zero");
+    // Announced first: what follows is driven by this process's clock, not by its inputs
+    // (dtr-replay --regression compares up to here).
+    health_->set_state(msg::LC_INACTIVE);
+    health_->maybe_publish(monotonic_ns(), true);
     const std::int64_t t0 = monotonic_ns();
     bool first = true;
     while (monotonic_ns() - t0 < 3'000'000'000LL) {

@@ -44,7 +44,7 @@ AdmittanceRegressionCore::AdmittanceRegressionCore(const AdmittanceSetup& setup,
                                                    std::map<std::uint64_t, int> gains_shift)
     : setup_(setup),
       inputs_{topics::kWrench.name, topics::kJointState.name, topics::kLegTracks.name, topics::kGains.name,
-              topics::kStop.name, topics::kJointCommand.name, topics::kCoupleState.name},
+              topics::kStop.name, topics::kJointCommand.name, topics::kCoupleState.name, topics::kHealth.name},
       outputs_{topics::kJointCommand.name, topics::kCoupleState.name, topics::kFigureEvent.name,
                topics::kStop.name},
       lookahead_ns_(static_cast<std::uint64_t>(lookahead_s * 1e9)),
@@ -58,7 +58,13 @@ AdmittanceRegressionCore::~AdmittanceRegressionCore() = default;
 
 bool AdmittanceRegressionCore::own_output(const std::string&, const std::uint8_t* data, std::size_t size) const {
   tools::SampleHeaderView h;
-  return tools::read_sample_header(data, size, h) && h.source == kSource;
+  if (!tools::read_sample_header(data, size, h) || h.source != kSource) return false;
+  // After the controller announced its shutdown: its clock-driven ramp, not compared.
+  if (shutdown_log_ != 0) {
+    ++shutdown_outputs_;
+    return false;
+  }
+  return true;
 }
 
 bool AdmittanceRegressionCore::startup_output(const std::string& topic, const tools::Value& recorded) const {
@@ -74,7 +80,16 @@ void AdmittanceRegressionCore::feed(const std::string& topic, std::uint64_t log_
                                     std::size_t size, std::vector<CoreOutput>& out) {
   const std::uint64_t order = ++order_;
   if (!problem_.empty()) return;
+  if (topic == topics::kHealth.name) {
+    // The controller's health going inactive after it ran: the shutdown ramp starts.
+    if (have_first_ && shutdown_log_ == 0 && tools::deserialize_payload(data, size, health_msg_) &&
+        std::strcmp(health_msg_.header().source().c_str(), kSource) == 0 && health_msg_.state() == msg::LC_INACTIVE) {
+      shutdown_log_ = log_time_ns;
+    }
+    return;
+  }
   if (topic == topics::kJointCommand.name) {
+    if (shutdown_log_ != 0) return;  // the shutdown ramp's steps are not replayed
     tools::SampleHeaderView h;
     if (!tools::read_sample_header(data, size, h)) {
       ++undecodable_;
@@ -493,6 +508,10 @@ std::string AdmittanceRegressionCore::notes() const {
         std::to_string((g >= kStopKey ? g - kStopKey : g) + 1) + " delivered " + std::to_string(sh < 0 ? -sh : sh) +
         " step(s) " + (sh < 0 ? "before" : "after") + " the first command the recorder received after it "
         "(found by trying: the controller does not publish which step took it)");
+  }
+  if (shutdown_log_ != 0) {
+    add("the controller announced its shutdown at log time " + std::to_string(shutdown_log_) + " ns: " +
+        std::to_string(shutdown_outputs_) + " output(s) of its clock-driven stop ramp after it not compared");
   }
   if (rejected_inputs_ > 0) add(std::to_string(rejected_inputs_) + " recorded input(s) failed validation");
   if (undecodable_ > 0) add(std::to_string(undecodable_) + " input(s) did not decode");

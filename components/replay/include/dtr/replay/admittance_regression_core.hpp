@@ -196,6 +196,9 @@ class AdmittanceRegressionCore : public RegressionCore {
   std::uint64_t rejected_inputs_ = 0;
   std::string problem_;
   bool finishing_ = false;
+  std::uint64_t shutdown_log_ = 0;              // log time of the controller's shutdown (0: none)
+  mutable std::uint64_t shutdown_outputs_ = 0;  // its recorded outputs after it, not compared
+  msg::Health health_msg_;
   bool couple_recorded_ = false;  // the recording has the couple state of the step being run
 
   msg::Wrench wrench_msg_;
