@@ -293,6 +293,9 @@ class AdmittanceNode : public Component {
     // (dtr-replay --regression compares up to here).
     health_->set_state(msg::LC_INACTIVE);
     health_->maybe_publish(monotonic_ns(), true);
+    // A pause of one servo cycle (well inside its 20 ms command deadline) so that a recorder
+    // receives the announcement before the first command of the ramp.
+    std::this_thread::sleep_for(std::chrono::milliseconds(4));
     const std::int64_t t0 = monotonic_ns();
     bool first = true;
     while (monotonic_ns() - t0 < 3'000'000'000LL) {
