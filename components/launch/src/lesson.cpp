@@ -372,7 +372,8 @@ int lesson(const LessonOptions& o) {
   }
   std::fflush(stdout);
   std::fflush(stderr);
-  std::printf("run folder: %s\n", out.string().c_str());
+  // As the user gave it (SYSTEM.md section 7: the last line is `run folder: DIR`).
+  std::printf("run folder: %s\n", o.out.c_str());
   std::fflush(stdout);
   if (!ended_ok) return rc != 0 ? rc : 2;
   return rc;
