@@ -60,6 +60,8 @@ tracker:
     acceleration_sigma_max: 3.0   # manoeuvring (innovations larger than expected): up to this (0: off)
     maneuver_nis_span: 8.0    #   reached when the NIS average exceeds 2 (consistent) by this
     maneuver_gain: 0.3        #   moving-average gain of the NIS per update
+    velocity_jerk_sigma: 15.0 # m/s^3/sqrt(Hz): the published velocity from a constant-acceleration filter
+                              #   fed the same detections (0: from the constant-velocity filter)
     measurement_sigma: 0.0015 # m, floor of a detection's noise (centre from the arc's width)
     fit_sigma: 0.006          # m, noise of a detection from a circle fit (a partly hidden leg)
     initial_velocity_sigma: 1.0

@@ -136,6 +136,9 @@ int main(int argc, char** argv) {
   } det[2];
   std::size_t max_segments = 0, max_candidates = 0, sum_candidates = 0, max_points = 0;
   Errors all, seen, predicted, partner;
+  // Velocity error split: the foot standing / swinging (world), by leg, seen by both lasers
+  // or hidden from one.
+  Errors by_phase[2], by_leg[2], by_view[2];
   std::map<std::string, Errors> per_figure;
   std::size_t frames_total = 0, swaps = 0, swapped_frames = 0, lost_frames = 0;
   std::size_t occluded_frames[2] = {0, 0}, occluded_lost[2] = {0, 0}, occluded_seen[2] = {0, 0};
@@ -291,6 +294,9 @@ int main(int argc, char** argv) {
       if (occluded && std::sqrt(p2) > 0.10) ++occluded_lost[s];
       if (occluded && e.visible()) ++occluded_seen[s];
       all.add(p2, v2);
+      by_phase[(ts == 0 ? g.left_swing : g.right_swing) ? 1 : 0].add(p2, v2);
+      by_leg[s].add(p2, v2);
+      by_view[one_laser_blind[ts] ? 1 : 0].add(p2, v2);
       per_figure[sl::waltz_figure_name(g.figure)].add(p2, v2);
       (e.visible() ? seen : predicted).add(p2, v2);
       any_predicted = any_predicted || !e.visible();
@@ -333,6 +339,11 @@ int main(int argc, char** argv) {
               all.pos_rmse() * 100, seen.pos_rmse() * 100, seen.n, predicted.pos_rmse() * 100, predicted.n);
   std::printf("leg velocity RMSE: %.2f cm/s (target < 5 cm/s); seen %.2f cm/s, predicted %.2f cm/s\n",
               all.vel_rmse() * 100, seen.vel_rmse() * 100, predicted.vel_rmse() * 100);
+  std::printf("leg velocity RMSE split: foot standing %.2f cm/s (%zu), swinging %.2f cm/s (%zu); left leg %.2f, "
+              "right leg %.2f cm/s; seen by both lasers %.2f cm/s (%zu), hidden from one %.2f cm/s (%zu)\n",
+              by_phase[0].vel_rmse() * 100, by_phase[0].n, by_phase[1].vel_rmse() * 100, by_phase[1].n,
+              by_leg[0].vel_rmse() * 100, by_leg[1].vel_rmse() * 100, by_view[0].vel_rmse() * 100,
+              by_view[0].n, by_view[1].vel_rmse() * 100, by_view[1].n);
   std::printf("partner centre (mid-point of the legs): position RMSE %.2f cm, velocity RMSE %.2f cm/s\n",
               partner.pos_rmse() * 100, partner.vel_rmse() * 100);
   std::printf("identity swaps: %zu (target 0); frames swapped %zu of %zu\n", swaps, swapped_frames,

@@ -67,6 +67,7 @@ TEST(LegTrackerConfig, TheStructDefaultsAreTheFilesValues) {
   SAME(legs.max_fit_rms); SAME(legs.straight_ratio); SAME(legs.min_curvature_f); SAME(legs.split_depth);
   SAME(tracking.acceleration_sigma); SAME(tracking.acceleration_sigma_per_speed);
   SAME(tracking.acceleration_sigma_max); SAME(tracking.maneuver_nis_span); SAME(tracking.maneuver_gain);
+  SAME(tracking.velocity_jerk_sigma);
   SAME(tracking.measurement_sigma); SAME(tracking.fit_sigma); SAME(tracking.initial_velocity_sigma);
   SAME(tracking.gate_chi2); SAME(tracking.gate_sigma_floor); SAME(tracking.gate_distance);
   SAME(tracking.guided_margin); SAME(tracking.guided_min_points); SAME(tracking.guided_sigma);

@@ -121,6 +121,36 @@ TEST(LegKalman, PredictionGrowsTheCovarianceAndDecaysTheVelocity) {
   EXPECT_EQ(a.state(), before);
 }
 
+TEST(LegKalmanCA, FollowsAConstantAccelerationWithoutLag) {
+  // A leg accelerating at 5 m/s^2 (a swing's start), 2 mm noise, 80 Hz: the CA filter's
+  // velocity has no steady lag; a CV filter with the tracker's process noise lags.
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 0.002);
+  dtr::leg_tracker::LegKalmanCA ca;
+  dtr::leg_tracker::LegKalman cv;
+  ca.reset({0.6, 0.0}, 0.002, 1.0, 10.0);
+  cv.reset({0.6, 0.0}, 0.002, 1.0);
+  const double dt = 0.0125, a = 5.0;
+  double ca_err = 0.0, cv_err = 0.0;
+  int m = 0;
+  for (int i = 1; i <= 40; ++i) {
+    const double t = i * dt;
+    const Eigen::Vector2d z(0.6 + 0.5 * a * t * t + n(rng), n(rng));
+    ca.predict(dt, 15.0);
+    cv.predict(dt, 1.0);
+    ca.update(z, 0.002);
+    cv.update(z, 0.002);
+    if (i > 20) {
+      ca_err += ca.velocity().x() - a * t;
+      cv_err += cv.velocity().x() - a * t;
+      ++m;
+    }
+  }
+  EXPECT_LT(std::abs(ca_err / m), 0.03);
+  EXPECT_LT(cv_err / m, -0.05);
+  EXPECT_NEAR(ca.acceleration().x(), a, 2.0);
+}
+
 TEST(LegKalman, MahalanobisDistance) {
   LegKalman kf;
   kf.reset({0, 0}, 0.03, 1.0);  // position variance 9e-4

@@ -62,4 +62,46 @@ double LegKalman::position_sigma() const noexcept {
   return std::sqrt(std::max(0.0, 0.5 * tr + disc));
 }
 
+void LegKalmanCA::reset(const Eigen::Vector2d& position, double position_sigma,
+                        double velocity_sigma, double acceleration_sigma) noexcept {
+  x_.setZero();
+  x_.row(0) = position.transpose();
+  P_.setZero();
+  P_(0, 0) = position_sigma * position_sigma;
+  P_(1, 1) = velocity_sigma * velocity_sigma;
+  P_(2, 2) = acceleration_sigma * acceleration_sigma;
+}
+
+void LegKalmanCA::predict(double dt, double jerk_sigma, double decay) noexcept {
+  if (!(dt > 0.0)) return;
+  Matrix3 F = Matrix3::Identity();
+  F(0, 1) = dt * decay;
+  F(0, 2) = 0.5 * dt * dt * decay;
+  F(1, 1) = decay;
+  F(1, 2) = dt * decay;
+  F(2, 2) = decay;
+  const double q = jerk_sigma * jerk_sigma;
+  const double dt2 = dt * dt, dt3 = dt2 * dt, dt4 = dt3 * dt, dt5 = dt4 * dt;
+  Matrix3 Q;
+  Q << dt5 / 20.0, dt4 / 8.0, dt3 / 6.0,
+       dt4 / 8.0, dt3 / 3.0, dt2 / 2.0,
+       dt3 / 6.0, dt2 / 2.0, dt;
+  x_ = F * x_;
+  P_ = F * P_ * F.transpose() + q * Q;
+}
+
+void LegKalmanCA::update(const Eigen::Vector2d& z, double sigma) noexcept {
+  const double r = sigma * sigma;
+  const double S = P_(0, 0) + r;
+  if (!(S > 0.0)) return;
+  const Eigen::Vector3d K = P_.col(0) / S;
+  const Eigen::RowVector2d e = z.transpose() - x_.row(0);
+  x_ += K * e;
+  // Joseph form: P = (I - K H) P (I - K H)' + K r K'.
+  Matrix3 IKH = Matrix3::Identity();
+  IKH.col(0) -= K;
+  P_ = IKH * P_ * IKH.transpose() + r * K * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose());
+}
+
 }  // namespace dtr::leg_tracker

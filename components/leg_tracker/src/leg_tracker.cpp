@@ -10,6 +10,7 @@ namespace dtr::leg_tracker {
 namespace {
 
 constexpr double kNs = 1e-9;
+constexpr double kInitialAccelerationSigma = 10.0;  // m/s^2: a swing's peak
 
 const char* side_name(int s) noexcept { return s == 0 ? "left" : "right"; }
 
@@ -128,6 +129,7 @@ void LegTracker::predict_to(std::int64_t time_ns) noexcept {
       accel += (k.acceleration_sigma_max - k.acceleration_sigma) * m;
     }
     t.kf.predict(dt, accel, decay);
+    if (k.velocity_jerk_sigma > 0.0) t.ca.predict(dt, k.velocity_jerk_sigma, decay);
   }
 }
 
@@ -255,6 +257,8 @@ void LegTracker::start_track(Side side, const LegCandidate& c, std::int64_t time
   Track& t = tracks_[side];
   t.kf.reset(c.centre, std::max(c.sigma, config_.tracking.measurement_sigma),
              config_.tracking.initial_velocity_sigma);
+  t.ca.reset(c.centre, std::max(c.sigma, config_.tracking.measurement_sigma),
+             config_.tracking.initial_velocity_sigma, kInitialAccelerationSigma);
   t.state = LegState::kTracked;
   t.confidence = config_.tracking.initial_confidence;
   t.last_seen_ns = time_ns;
@@ -372,6 +376,7 @@ const LegTrackerOutput& LegTracker::step(std::int64_t time_ns, const ScanInput* 
       const double nis = tr.kf.mahalanobis2(c.centre, c.sigma);
       tr.nis += k.maneuver_gain * (std::min(nis, 100.0) - tr.nis);
       tr.kf.update(c.centre, c.sigma);
+      if (k.velocity_jerk_sigma > 0.0) tr.ca.update(c.centre, c.sigma);
       used_[static_cast<std::size_t>(match_[side])] = true;
       seen_[side] = detected_[side] = true;
     }
@@ -391,6 +396,7 @@ const LegTrackerOutput& LegTracker::step(std::int64_t time_ns, const ScanInput* 
       if (t.kf.mahalanobis2(c.centre, sigma) <= k.gate_chi2 &&
           (c.centre - t.kf.position()).norm() <= k.gate_distance) {
         t.kf.update(c.centre, sigma);
+        if (k.velocity_jerk_sigma > 0.0) t.ca.update(c.centre, sigma);
         seen_[side] = true;
       }
     }
@@ -462,7 +468,7 @@ void LegTracker::fill_output(std::int64_t time_ns) noexcept {
       continue;  // keep the last position and velocity (finite) for the message
     }
     e.position = t.kf.position();
-    e.velocity = t.kf.velocity();
+    e.velocity = config_.tracking.velocity_jerk_sigma > 0.0 ? t.ca.velocity() : t.kf.velocity();
     e.covariance = t.kf.position_covariance();
     e.confidence = std::clamp(t.confidence, 0.0, 1.0);
     e.unseen_s = static_cast<double>(time_ns - t.last_seen_ns) * kNs;

@@ -44,6 +44,7 @@ LegTrackerConfig parse_leg_tracker_config(const ConfigNode& node) {
   k.acceleration_sigma_max = t.get<double>("acceleration_sigma_max");
   k.maneuver_nis_span = t.get<double>("maneuver_nis_span");
   k.maneuver_gain = t.get<double>("maneuver_gain");
+  k.velocity_jerk_sigma = t.get<double>("velocity_jerk_sigma");
   k.measurement_sigma = t.get<double>("measurement_sigma");
   k.fit_sigma = t.get<double>("fit_sigma");
   k.initial_velocity_sigma = t.get<double>("initial_velocity_sigma");
@@ -112,6 +113,9 @@ void validate(const LegTrackerConfig& c, const std::string& source) {
   }
   v.in_range("tracker.tracking.maneuver_nis_span", k.maneuver_nis_span, 0.1, 1000.0);
   v.in_range("tracker.tracking.maneuver_gain", k.maneuver_gain, 0.001, 1.0);
+  if (k.velocity_jerk_sigma != 0.0) {
+    v.in_range("tracker.tracking.velocity_jerk_sigma", k.velocity_jerk_sigma, 0.1, 1e5);
+  }
   v.in_range("tracker.tracking.measurement_sigma", k.measurement_sigma, 1e-4, 0.5);
   v.in_range("tracker.tracking.fit_sigma", k.fit_sigma, 1e-4, 0.5);
   v.in_range("tracker.tracking.initial_velocity_sigma", k.initial_velocity_sigma, 0.01, 100.0);

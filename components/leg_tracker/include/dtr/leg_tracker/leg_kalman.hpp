@@ -33,4 +33,28 @@ class LegKalman {
   Matrix4 P_ = Matrix4::Identity();
 };
 
+// Constant-acceleration Kalman filter of one leg (white-noise jerk of spectral density
+// jerk_sigma^2 per axis), state per axis [p, v, a]; the two axes share one covariance
+// (isotropic measurements). The tracker's velocity output: a CV filter lags a minimum-jerk
+// swing's velocity by about one scan pair (its velocity is a smoothed first difference),
+// the acceleration state removes most of that lag.
+class LegKalmanCA {
+ public:
+  using Matrix3 = Eigen::Matrix3d;
+  void reset(const Eigen::Vector2d& position, double position_sigma, double velocity_sigma,
+             double acceleration_sigma) noexcept;
+  // `decay` in (0, 1] multiplies velocity and acceleration (a hidden leg stands).
+  void predict(double dt, double jerk_sigma, double decay = 1.0) noexcept;
+  void update(const Eigen::Vector2d& z, double sigma) noexcept;
+  Eigen::Vector2d position() const noexcept { return x_.row(0).transpose(); }
+  Eigen::Vector2d velocity() const noexcept { return x_.row(1).transpose(); }
+  Eigen::Vector2d acceleration() const noexcept { return x_.row(2).transpose(); }
+  // Per-axis covariance of [p, v, a].
+  const Matrix3& covariance() const noexcept { return P_; }
+
+ private:
+  Eigen::Matrix<double, 3, 2> x_ = Eigen::Matrix<double, 3, 2>::Zero();  // rows p, v, a; columns x, y
+  Matrix3 P_ = Matrix3::Identity();
+};
+
 }  // namespace dtr::leg_tracker

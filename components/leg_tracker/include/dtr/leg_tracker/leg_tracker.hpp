@@ -117,6 +117,7 @@ class LegTracker {
  private:
   struct Track {
     LegKalman kf;
+    LegKalmanCA ca;  // the velocity output when tracking.velocity_jerk_sigma > 0
     LegState state = LegState::kLost;
     double confidence = 0.0;
     std::int64_t last_seen_ns = 0;

@@ -38,6 +38,7 @@ struct TrackingConfig {
   double acceleration_sigma_max = 3.0;   // manoeuvring (large innovations): up to this (0: off)
   double maneuver_nis_span = 8.0;        // NIS above 2 by this much: the maximum
   double maneuver_gain = 0.3;            // moving-average gain of the NIS per update
+  double velocity_jerk_sigma = 15.0;     // m/s^3/sqrt(Hz): velocity output from a constant-acceleration filter (0: from the CV filter)
   double measurement_sigma = 0.0015;     // m, floor of a detection's position noise (from the arc's width)
   double fit_sigma = 0.006;              // m, noise of a detection from a circle fit (a partly hidden leg)
   double initial_velocity_sigma = 1.0;   // m/s
