@@ -1,6 +1,7 @@
 // Strict configuration: missing, unknown, wrong-type and out-of-range keys each give their
 // own message naming the file, the key, the value and what is allowed.
 #include "dtr/common/config.hpp"
+#include "dtr/common/config_helpers.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -158,6 +159,24 @@ TEST(Config, EveryShippedConfigFileParses) {
     const std::string path = std::string(DTR_CONFIG_DIR) + "/" + name;
     if (!std::ifstream(path)) continue;
     EXPECT_NO_THROW(ConfigNode::load_file(path)) << path;
+  }
+}
+
+TEST(ConfigHelpers, PathsBesideTheFileAndFixedSizeLists) {
+  EXPECT_EQ(directory_of("/etc/dtr/admittance.yaml"), "/etc/dtr");
+  EXPECT_EQ(directory_of("admittance.yaml"), ".");
+  EXPECT_EQ(resolve_beside("/etc/dtr", "robot.urdf"), "/etc/dtr/robot.urdf");
+  EXPECT_EQ(resolve_beside("/etc/dtr", "/opt/robot.urdf"), "/opt/robot.urdf");
+  EXPECT_EQ(resolve_beside("/etc/dtr", ""), "");
+  const ConfigNode n = ConfigNode::from_string("a: [1, 2, 3]\nb: [1, 2]\n", "<test>");
+  const std::array<double, 3> a = get_array<3>(n, "a");
+  EXPECT_EQ(a[0], 1.0);
+  EXPECT_EQ(a[2], 3.0);
+  try {
+    get_array<3>(n, "b");
+    ADD_FAILURE() << "a list of 2 read as 3";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'b'"), std::string::npos) << e.what();
   }
 }
 

@@ -4,20 +4,11 @@
 #include <string>
 
 #include "dtr/common/config.hpp"
+#include "dtr/common/config_helpers.hpp"
 #include "dtr/common/robot_model.hpp"
 
 namespace dtr::admittance {
 namespace {
-
-std::string dir_of(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
-}
-
-std::string resolve(const std::string& base, const std::string& p) {
-  if (p.empty() || p.front() == '/') return p;
-  return base + "/" + p;
-}
 
 std::string num(double v) {
   char buf[32];
@@ -33,7 +24,7 @@ const char* mode_name(ControlMode m) noexcept {
 
 AdmittanceConfig AdmittanceConfig::load_file(const std::string& path) {
   const ConfigNode root = ConfigNode::load_file(path);
-  AdmittanceConfig c = from_node(root, dir_of(path));
+  AdmittanceConfig c = from_node(root, directory_of(path));
   root.finish();
   c.validate(path);
   return c;
@@ -42,9 +33,9 @@ AdmittanceConfig AdmittanceConfig::load_file(const std::string& path) {
 AdmittanceConfig AdmittanceConfig::from_node(const ConfigNode& root, const std::string& base) {
   AdmittanceConfig c;
   const ConfigValidator check(root.source());
-  c.urdf = resolve(base, root.get<std::string>("urdf"));
-  c.figures_dir = resolve(base, root.get<std::string>("figures"));
-  c.lesson = resolve(base, root.get<std::string>("lesson"));
+  c.urdf = resolve_beside(base, root.get<std::string>("urdf"));
+  c.figures_dir = resolve_beside(base, root.get<std::string>("figures"));
+  c.lesson = resolve_beside(base, root.get<std::string>("lesson"));
   const std::string mode = root.get<std::string>("mode");
   check.require(mode == "velocity" || mode == "torque", root.path("mode"), mode,
                 "velocity or torque");

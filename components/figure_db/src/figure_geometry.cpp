@@ -4,25 +4,12 @@
 #include <string>
 
 #include "dtr/common/config.hpp"
+#include "dtr/common/config_helpers.hpp"
 
 namespace dtr::figure_db {
-namespace {
-
-std::string dir_of(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
-}
-
-std::string resolve(const std::string& base, const std::string& p) {
-  if (p.empty() || p.front() == '/') return p;
-  return base + "/" + p;
-}
-
-}  // namespace
-
 FigureGeometry FigureGeometry::load_file(const std::string& path) {
   const ConfigNode root = ConfigNode::load_file(path);
-  FigureGeometry g = from_node(root, dir_of(path));
+  FigureGeometry g = from_node(root, directory_of(path));
   root.finish();
   g.validate(path);
   return g;
@@ -46,7 +33,7 @@ FigureGeometry FigureGeometry::from_node(const ConfigNode& root, const std::stri
   const auto fall = root.get_list<double>("fall_beats", 2);
   g.fall_beats = {fall[0], fall[1]};
   const ConfigNode check = root.child("check");
-  g.check_urdf = resolve(base_dir, check.get<std::string>("urdf"));
+  g.check_urdf = resolve_beside(base_dir, check.get<std::string>("urdf"));
   g.check_scale = check.get<double>("scale");
   g.check_fraction = check.get<double>("fraction");
   const ConfigNode figs = root.child("figures");

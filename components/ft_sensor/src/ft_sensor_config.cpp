@@ -6,17 +6,10 @@
 
 #include "dtr/rdt/protocol.hpp"
 #include "dtr/rdt/units.hpp"
+#include "dtr/common/config_helpers.hpp"
 
 namespace dtr::ft {
 namespace {
-
-template <std::size_t N>
-std::array<double, N> get_array(const ConfigNode& n, const std::string& key) {
-  const std::vector<double> v = n.get_list<double>(key, N);
-  std::array<double, N> a{};
-  for (std::size_t i = 0; i < N; ++i) a[i] = v[i];
-  return a;
-}
 
 std::uint16_t get_port(const ConfigNode& n, const std::string& key) {
   const unsigned p = n.get<unsigned>(key);

@@ -2,17 +2,13 @@
 
 #include <cmath>
 
+#include "dtr/common/config_helpers.hpp"
 #include "dtr/common/robot_model.hpp"
 
 namespace dtr::sim_lrf {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-std::array<double, 2> pair(const ConfigNode& n, const std::string& key) {
-  const auto v = n.get_list<double>(key, 2);
-  return {v[0], v[1]};
-}
 
 std::string resolve(const std::string& name) {
   return (!name.empty() && name[0] == '/') ? name : default_config_path(name);
@@ -71,9 +67,9 @@ SimLrfFileConfig parse_sim_lrf_config(const ConfigNode& root) {
     ConfigValidator(root.source()).require(false, "legs.trajectory", kind, "none, static, sway");
   }
   c.legs.radius = l.get<double>("radius");
-  c.legs.left = pair(l, "left");
-  c.legs.right = pair(l, "right");
-  c.legs.amplitude = pair(l, "amplitude");
+  c.legs.left = get_array<2>(l, "left");
+  c.legs.right = get_array<2>(l, "right");
+  c.legs.amplitude = get_array<2>(l, "amplitude");
   c.legs.period_s = l.get<double>("period_s");
   c.lrf.leg_radius = c.legs.radius;
   root.finish();
