@@ -88,3 +88,18 @@ tracker:
     no_scan_timeout_s: 0.3    # s without scans: legs lost ("no laser scans")
     max_dt_s: 0.5
     left_leg_side: negative_y # the partner faces the robot: their left leg is at -y
+
+  # The base's odometry (twist from the three omni wheels' speeds in dtr/joints/state through
+  # the URDF's wheel kinematics): each leg is also filtered in the odometry frame, where a
+  # standing foot is still (stance / swing interacting-multiple-model filter), and the
+  # published position and velocity come from it, back in the base frame. Without odometry
+  # (no joint state, stale, not finite, or enabled: false) the base-frame filters above
+  # publish and health says so.
+  odometry:
+    enabled: true
+    max_age_s: 0.1            # s: an older joint state is missing odometry
+    stance_sigma: 0.01        # m/sqrt(s): a standing foot's apparent random walk (odometry error)
+    swing_jerk_sigma: 20.0    # m/s^3/sqrt(Hz): white jerk of a swinging foot
+    mean_stance_s: 0.5        # s, mean time a foot stands (model switching)
+    mean_swing_s: 0.3         # s, mean time a foot swings
+    warmup_updates: 8         # detections in the odometry frame before its estimate is published

@@ -11,6 +11,18 @@
 // swaps, time the legs are occluded in the ground truth and the time lost, per figure type.
 //   bench_leg_tracker [--repeats 10] [--noise 0.01] [--mixed-pixels 0.5] [--seed 1]
 //                     [--lasers both|left|right] [--config FILE] [--csv FILE]
+//                     [--odometry on|off] [--odom-rate 100] [--odom-latency 0.01]
+//                     [--odom-wheel-noise 0.05] [--odom-wheel-scale 0.02] [--base-yaw-deg 0]
+//
+// Odometry: the tracker is given the base's twist as dtr-leg-tracker computes it from
+// dtr/joints/state: the gait's true base twist (base frame) turned into the three wheel
+// speeds (RobotModel::base_to_wheels() of config/robot.urdf), each wheel's speed read with a
+// scale error (wheel radius / slip, drawn once per wheel, sd --odom-wheel-scale) and white
+// noise (--odom-wheel-noise rad/s), back through wheels_to_base(); the newest joint state at
+// --odom-rate Hz, --odom-latency s before the step. A second tracker on the same scans
+// without odometry gives the figures of the fallback (the base-frame filters) in the same run.
+// The reference velocity in the base frame: v_b = R^T (v_leg - v_base) - omega x r_b with
+// r_b = R^T (p_leg - p_base) (with the gait's base yaw 0, as by default, v_leg - v_base).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -21,10 +33,12 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "dtr/common/config.hpp"
+#include "dtr/common/robot_model.hpp"
 #include "dtr/leg_tracker/leg_tracker.hpp"
 #include "dtr/leg_tracker/node_config.hpp"
 #include "dtr/sim_lrf/scan_synthesizer.hpp"
@@ -87,6 +101,22 @@ int main(int argc, char** argv) {
   app.add_option("--lasers", lasers, "Which lasers the tracker uses: both, left, right")
       ->check(CLI::IsMember({"both", "left", "right"}))
       ->capture_default_str();
+  std::string odometry = "on";
+  double odom_rate = 100.0, odom_latency = 0.01, odom_wheel_noise = 0.05, odom_wheel_scale = 0.02;
+  double base_yaw_deg = 0.0;
+  app.add_option("--odometry", odometry, "Give the tracker the base's odometry: on, off")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  app.add_option("--odom-rate", odom_rate, "Joint state rate (Hz)")->capture_default_str();
+  app.add_option("--odom-latency", odom_latency, "Age of the newest joint state at a step (s)")
+      ->capture_default_str();
+  app.add_option("--odom-wheel-noise", odom_wheel_noise, "Wheel speed noise sigma (rad/s)")
+      ->capture_default_str();
+  app.add_option("--odom-wheel-scale", odom_wheel_scale,
+                 "Wheel speed scale error sigma (drawn once per wheel)")->capture_default_str();
+  app.add_option("--base-yaw-deg", base_yaw_deg,
+                 "The base turns A sin(2 pi t / 4 s) (deg; 0: never, the default gait)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   const lt::NodeConfig node = lt::load_node_config(config);
@@ -111,6 +141,17 @@ int main(int argc, char** argv) {
   std::vector<lt::MountPose> mounts;
   for (const Sensor& s : sensors) mounts.push_back({s.mount.x, s.mount.y, s.mount.yaw});
   lt::LegTracker tracker(node.tracker, mounts, 1081);
+  // The same scans without odometry: the fallback's figures (not timed).
+  lt::LegTracker fallback(node.tracker, mounts, 1081);
+  const dtr::RobotModel robot = dtr::RobotModel::load(urdf);
+  std::mt19937_64 odom_rng(seed * 104729 + 17);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  Eigen::Vector3d wheel_scale;
+  for (int i = 0; i < 3; ++i) wheel_scale[i] = 1.0 + odom_wheel_scale * gauss(odom_rng);
+  Errors fb_all, fb_phase[2];
+  std::size_t fb_swaps = 0;
+  bool fb_swapped = false;
+  int fb_swap_run = 0;
   // Baseline in the same run: only projecting the scans into the base frame and the dance
   // area (the least any tracker of these scans does), timed the same way.
   lt::ScanProjector projector(mounts, lt::Polygon(node.tracker.dance_area),
@@ -120,6 +161,7 @@ int main(int argc, char** argv) {
   std::size_t baseline_points = 0;
 
   sl::WaltzGaitParams gp;
+  gp.base_yaw_amplitude = base_yaw_deg * 3.14159265358979323846 / 180.0;
   const sl::WaltzGait gait(gp, sl::WaltzGait::six_figure_lesson(repeats));
   sl::Scene room;
   const Eigen::Vector2d a(-4, -4), b(4, -4), c(4, 4), d(-4, 4);
@@ -194,6 +236,23 @@ int main(int argc, char** argv) {
     // at the last measurement when that is later).
     std::int64_t time_ns = 0;
     for (std::size_t i = 0; i < n_inputs; ++i) time_ns = std::max(time_ns, lt::scan_mid_time_ns(inputs[i]));
+    // The newest joint state: measured at a multiple of the joint state period, odom_latency
+    // before the step.
+    lt::BaseTwist twist;
+    {
+      const double ts = std::floor((static_cast<double>(time_ns) * 1e-9 - odom_latency) * odom_rate) / odom_rate;
+      const sl::GaitSample go = gait.at(ts);
+      const Eigen::Vector2d vb = go.base.inverse().rotate(go.base_vel);
+      const Eigen::Vector3d w = robot.base_to_wheels() * Eigen::Vector3d(vb.x(), vb.y(), go.base_yaw_rate);
+      Eigen::Vector3d wm;
+      for (int i = 0; i < 3; ++i) wm[i] = wheel_scale[i] * w[i] + odom_wheel_noise * gauss(odom_rng);
+      const Eigen::Vector3d tw = robot.wheels_to_base() * wm;
+      twist.stamp_ns = static_cast<std::int64_t>(std::llround(ts * 1e9));
+      twist.vx = tw[0];
+      twist.vy = tw[1];
+      twist.wz = tw[2];
+    }
+    const lt::BaseTwist* odom = odometry == "on" ? &twist : nullptr;
     timespec cpu0{}, cpu1{};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu0);
     std::size_t np = 0;
@@ -206,7 +265,7 @@ int main(int argc, char** argv) {
     baseline_points += np;
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu0);
     const auto c0 = std::chrono::steady_clock::now();
-    const lt::LegTrackerOutput& o = tracker.step(time_ns, inputs, n_inputs);
+    const lt::LegTrackerOutput& o = tracker.step(time_ns, inputs, n_inputs, odom);
     const auto c1 = std::chrono::steady_clock::now();
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu1);
     step_us.push_back(std::chrono::duration<double, std::micro>(c1 - c0).count());
@@ -222,8 +281,8 @@ int main(int argc, char** argv) {
       const double tc = static_cast<double>(cs.input.stamp_ns) * 1e-9 +
                         (bearing - cs.input.angle_min) / cs.input.angle_increment * dt_step;
       const sl::GaitSample gc = gait.at(tc);
-      const Eigen::Vector2d bc(gc.base.x, gc.base.y);
-      const Eigen::Vector2d l = gc.left - bc, r = gc.right - bc;
+      const sl::Pose2D binv = gc.base.inverse();
+      const Eigen::Vector2d l = binv.apply(gc.left), r = binv.apply(gc.right);
       const Eigen::Vector2d e = ((cand.centre - l).norm() < (cand.centre - r).norm() ? cand.centre - l : cand.centre - r);
       if (e.norm() > 0.05) continue;
       DetStat& d = det[cand.from_width ? 0 : 1];
@@ -242,9 +301,36 @@ int main(int argc, char** argv) {
 
     const double t = static_cast<double>(o.stamp_ns) * 1e-9;
     const sl::GaitSample g = gait.at(t);
-    const Eigen::Vector2d base(g.base.x, g.base.y);
-    const Eigen::Vector2d tl = g.left - base, tr = g.right - base;
-    const Eigen::Vector2d tlv = g.left_vel - g.base_vel, trv = g.right_vel - g.base_vel;
+    // Truth in the base frame: r_b = R^T (p - b), v_b = R^T (v - v_base) - omega x r_b.
+    const sl::Pose2D binv = g.base.inverse();
+    const Eigen::Vector2d tl = binv.apply(g.left), tr = binv.apply(g.right);
+    const auto rel_vel = [&](const Eigen::Vector2d& v, const Eigen::Vector2d& rb) {
+      return Eigen::Vector2d(binv.rotate(v - g.base_vel) -
+                             g.base_yaw_rate * Eigen::Vector2d(-rb.y(), rb.x()));
+    };
+    const Eigen::Vector2d tlv = rel_vel(g.left_vel, tl), trv = rel_vel(g.right_vel, tr);
+    // The fallback (no odometry) at its own stamp (the same scans: the same stamp).
+    const lt::LegTrackerOutput& fo = fallback.step(time_ns, inputs, n_inputs, nullptr);
+    if (t >= warmup && fo.stamp_ns == o.stamp_ns && fo.left.active() && fo.right.active()) {
+      const double straight = (fo.left.position - tl).norm() + (fo.right.position - tr).norm();
+      const double crossed = (fo.left.position - tr).norm() + (fo.right.position - tl).norm();
+      const bool now = crossed < straight;
+      fb_swap_run = now != fb_swapped ? fb_swap_run + 1 : 0;
+      if (fb_swap_run >= 3) {
+        if (!fb_swapped) ++fb_swaps;
+        fb_swapped = now;
+        fb_swap_run = 0;
+      }
+      const lt::LegEstimate* fe[2] = {&fo.left, &fo.right};
+      const Eigen::Vector2d tp[2] = {tl, tr}, tv[2] = {tlv, trv};
+      for (int s = 0; s < 2; ++s) {
+        const int ts = fb_swapped ? 1 - s : s;
+        const double p2 = (fe[s]->position - tp[ts]).squaredNorm();
+        const double v2 = (fe[s]->velocity - tv[ts]).squaredNorm();
+        fb_all.add(p2, v2);
+        fb_phase[(ts == 0 ? g.left_swing : g.right_swing) ? 1 : 0].add(p2, v2);
+      }
+    }
     const bool use0 = lasers != "right", use1 = lasers != "left";
     const int rays[2] = {(use0 ? sensors[0].left_hits : 0) + (use1 ? sensors[1].left_hits : 0),
                          (use0 ? sensors[0].right_hits : 0) + (use1 ? sensors[1].right_hits : 0)};
@@ -344,6 +430,15 @@ int main(int argc, char** argv) {
               by_phase[0].vel_rmse() * 100, by_phase[0].n, by_phase[1].vel_rmse() * 100, by_phase[1].n,
               by_leg[0].vel_rmse() * 100, by_leg[1].vel_rmse() * 100, by_view[0].vel_rmse() * 100,
               by_view[0].n, by_view[1].vel_rmse() * 100, by_view[1].n);
+  std::printf("odometry: %s (joint states %.0f Hz, %.0f ms old, wheel noise %.3f rad/s, wheel scale "
+              "errors %+.1f %+.1f %+.1f %%; base yaw amplitude %.1f deg); steps with odometry used: %s\n",
+              odometry.c_str(), odom_rate, odom_latency * 1e3, odom_wheel_noise, (wheel_scale[0] - 1) * 100,
+              (wheel_scale[1] - 1) * 100, (wheel_scale[2] - 1) * 100, base_yaw_deg,
+              lt::odometry_status_name(tracker.output().odometry));
+  std::printf("without odometry (the fallback, same scans): leg position RMSE %.2f cm, velocity RMSE %.2f cm/s "
+              "(foot standing %.2f, swinging %.2f cm/s), identity swaps %zu\n",
+              fb_all.pos_rmse() * 100, fb_all.vel_rmse() * 100, fb_phase[0].vel_rmse() * 100,
+              fb_phase[1].vel_rmse() * 100, fb_swaps);
   std::printf("partner centre (mid-point of the legs): position RMSE %.2f cm, velocity RMSE %.2f cm/s\n",
               partner.pos_rmse() * 100, partner.vel_rmse() * 100);
   std::printf("identity swaps: %zu (target 0); frames swapped %zu of %zu\n", swaps, swapped_frames,

@@ -244,7 +244,10 @@ TEST(LegTrackerEndToEnd, TwoEmulatedLasersTheTrackerAndADdsReader) {
   EXPECT_EQ(counter(last_health, "right.reconnects"), 0.0);
   EXPECT_GE(counter(last_health, "right.scans"), 40.0);
   EXPECT_EQ(last_health.state(), msg::LC_ACTIVE);
-  EXPECT_EQ(last_health.last_error().to_string(), "");
+  // No dtr/joints/state in this test: the base-frame fallback, said in health.
+  EXPECT_EQ(last_health.last_error().to_string(),
+            "no odometry (dtr/joints/state not received): legs filtered in the base frame");
+  EXPECT_EQ(counter(last_health, "odometry"), 0.0);
 
   // 2. The right laser goes away: reported, and the left one keeps both legs tracked.
   EXPECT_EQ(sim_right.stop(), 0);

@@ -1,6 +1,7 @@
 #include "dtr/leg_tracker/leg_kalman.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 
 namespace dtr::leg_tracker {
@@ -102,6 +103,112 @@ void LegKalmanCA::update(const Eigen::Vector2d& z, double sigma) noexcept {
   IKH.col(0) -= K;
   P_ = IKH * P_ * IKH.transpose() + r * K * K.transpose();
   P_ = 0.5 * (P_ + P_.transpose());
+}
+
+void LegImm::reset(const State& x, const Matrix3& P, double swing_probability) noexcept {
+  const double w = std::clamp(swing_probability, 0.0, 1.0);
+  mu_[kStance] = 1.0 - w;
+  mu_[kSwing] = w;
+  x_[kSwing] = x;
+  x_[kStance] = x;
+  x_[kStance].row(1).setZero();
+  x_[kStance].row(2).setZero();
+  for (int a = 0; a < 2; ++a) {
+    P_[kSwing][a] = P;
+    P_[kStance][a] = P;
+  }
+}
+
+void LegImm::predict(double dt, const LegImmParams& p, double decay) noexcept {
+  if (!(dt > 0.0)) return;
+  // Switching probabilities over dt (from the mean dwell times).
+  const double p_ss = 1.0 - std::exp(-dt / p.mean_stance_s);  // stance -> swing
+  const double p_ws = 1.0 - std::exp(-dt / p.mean_swing_s);   // swing -> stance
+  const double pi[2][2] = {{1.0 - p_ss, p_ss}, {p_ws, 1.0 - p_ws}};  // [from][to]
+  double c[2];
+  State xm[2];
+  Matrix3 Pm[2][2];
+  for (int j = 0; j < 2; ++j) {
+    c[j] = pi[0][j] * mu_[0] + pi[1][j] * mu_[1];
+    const double w0 = c[j] > 1e-300 ? pi[0][j] * mu_[0] / c[j] : 0.5;
+    const double w1 = 1.0 - w0;
+    xm[j] = w0 * x_[0] + w1 * x_[1];
+    for (int a = 0; a < 2; ++a) {
+      const Eigen::Vector3d d0 = x_[0].col(a) - xm[j].col(a);
+      const Eigen::Vector3d d1 = x_[1].col(a) - xm[j].col(a);
+      Pm[j][a] = w0 * (P_[0][a] + d0 * d0.transpose()) + w1 * (P_[1][a] + d1 * d1.transpose());
+    }
+  }
+  const double cs = c[0] + c[1];
+  mu_[0] = cs > 0.0 ? c[0] / cs : 0.5;
+  mu_[1] = 1.0 - mu_[0];
+  // Stance: the position a random walk, v = a = 0 (with a small spread).
+  {
+    Matrix3 F = Matrix3::Zero();
+    F(0, 0) = 1.0;
+    Matrix3 Q = Matrix3::Zero();
+    Q(0, 0) = p.stance_sigma * p.stance_sigma * dt;
+    Q(1, 1) = 1e-6;  // (1 mm/s)^2
+    Q(2, 2) = 1e-4;  // (1 cm/s^2)^2
+    x_[kStance] = F * xm[kStance];
+    for (int a = 0; a < 2; ++a) P_[kStance][a] = F * Pm[kStance][a] * F.transpose() + Q;
+  }
+  // Swing: constant acceleration, white jerk.
+  {
+    Matrix3 F = Matrix3::Identity();
+    F(0, 1) = dt * decay;
+    F(0, 2) = 0.5 * dt * dt * decay;
+    F(1, 1) = decay;
+    F(1, 2) = dt * decay;
+    F(2, 2) = decay;
+    const double q = p.swing_jerk_sigma * p.swing_jerk_sigma;
+    const double dt2 = dt * dt, dt3 = dt2 * dt, dt4 = dt3 * dt, dt5 = dt4 * dt;
+    Matrix3 Q;
+    Q << dt5 / 20.0, dt4 / 8.0, dt3 / 6.0,
+         dt4 / 8.0, dt3 / 3.0, dt2 / 2.0,
+         dt3 / 6.0, dt2 / 2.0, dt;
+    x_[kSwing] = F * xm[kSwing];
+    for (int a = 0; a < 2; ++a) P_[kSwing][a] = F * Pm[kSwing][a] * F.transpose() + q * Q;
+  }
+}
+
+void LegImm::update(const Eigen::Vector2d& z, double sigma) noexcept {
+  const double r = sigma * sigma;
+  double loglik[2];
+  for (int m = 0; m < 2; ++m) {
+    loglik[m] = 0.0;
+    for (int a = 0; a < 2; ++a) {
+      Matrix3& P = P_[m][a];
+      const double S = P(0, 0) + r;
+      if (!(S > 0.0)) {
+        loglik[m] = -1e300;
+        continue;
+      }
+      const double e = z[a] - x_[m](0, a);
+      loglik[m] += -0.5 * (e * e / S + std::log(S));
+      const Eigen::Vector3d K = P.col(0) / S;
+      x_[m].col(a) += K * e;
+      Matrix3 IKH = Matrix3::Identity();
+      IKH.col(0) -= K;
+      P = IKH * P * IKH.transpose() + r * K * K.transpose();
+      P = 0.5 * (P + P.transpose());
+    }
+  }
+  const double top = std::max(loglik[0], loglik[1]);
+  const double l0 = mu_[0] * std::exp(loglik[0] - top), l1 = mu_[1] * std::exp(loglik[1] - top);
+  const double s = l0 + l1;
+  if (s > 0.0 && std::isfinite(s)) {
+    mu_[0] = std::clamp(l0 / s, 1e-9, 1.0 - 1e-9);
+    mu_[1] = 1.0 - mu_[0];
+  }
+}
+
+Eigen::Vector2d LegImm::position() const noexcept {
+  return (mu_[0] * x_[0].row(0) + mu_[1] * x_[1].row(0)).transpose();
+}
+
+Eigen::Vector2d LegImm::velocity() const noexcept {
+  return (mu_[0] * x_[0].row(1) + mu_[1] * x_[1].row(1)).transpose();
 }
 
 }  // namespace dtr::leg_tracker

@@ -1,5 +1,7 @@
 #include "dtr/leg_tracker/leg_tracker.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdarg>
@@ -27,6 +29,17 @@ const char* leg_state_name(LegState s) noexcept {
   return "?";
 }
 
+const char* odometry_status_name(OdometryStatus s) noexcept {
+  switch (s) {
+    case OdometryStatus::kDisabled: return "disabled";
+    case OdometryStatus::kMissing: return "missing";
+    case OdometryStatus::kStale: return "stale";
+    case OdometryStatus::kInvalid: return "not finite";
+    case OdometryStatus::kUsed: return "used";
+  }
+  return "?";
+}
+
 const char* tracker_status_name(TrackerStatus s) noexcept {
   switch (s) {
     case TrackerStatus::kSearching: return "searching";
@@ -44,6 +57,10 @@ LegTracker::LegTracker(const LegTrackerConfig& config, std::vector<MountPose> mo
       projector_(mounts, area_, config.segmentation.max_range, max_points_per_scan),
       detector_(config, mounts, max_points_per_scan) {
   if (mounts.empty()) throw std::invalid_argument("leg tracker: no sensors");
+  imm_.stance_sigma = config.odometry.stance_sigma;
+  imm_.swing_jerk_sigma = config.odometry.swing_jerk_sigma;
+  imm_.mean_stance_s = config.odometry.mean_stance_s;
+  imm_.mean_swing_s = config.odometry.mean_swing_s;
   points_.resize(mounts.size() * max_points_per_scan);
   reset();
 }
@@ -56,6 +73,80 @@ void LegTracker::reset() noexcept {
   n_candidates_ = n_points_ = 0;
   out_ = LegTrackerOutput{};
   loss_reason_[0] = 0;
+  odom_ok_ = false;
+  base_x_ = base_y_ = base_yaw_ = 0.0;
+  base_time_ns_ = 0;
+  twist_ = BaseTwist{};
+}
+
+OdometryStatus LegTracker::check_odometry(std::int64_t time_ns, const BaseTwist* o) const noexcept {
+  if (!config_.odometry.enabled) return OdometryStatus::kDisabled;
+  if (o == nullptr) return OdometryStatus::kMissing;
+  if (!std::isfinite(o->vx) || !std::isfinite(o->vy) || !std::isfinite(o->wz)) {
+    return OdometryStatus::kInvalid;
+  }
+  const double age = static_cast<double>(time_ns - o->stamp_ns) * kNs;
+  if (!(std::abs(age) <= config_.odometry.max_age_s)) return OdometryStatus::kStale;
+  return OdometryStatus::kUsed;
+}
+
+void LegTracker::advance_base(std::int64_t time_ns) noexcept {
+  if (time_ns <= base_time_ns_) return;
+  const double dt = std::min(static_cast<double>(time_ns - base_time_ns_) * kNs,
+                             config_.tracking.max_dt_s);
+  base_time_ns_ = time_ns;
+  // Exact SE(2) exponential of the twist held over dt (as the admittance's odometry).
+  const double th = twist_.wz * dt;
+  double dx, dy;
+  if (std::abs(th) < 1e-9) {
+    dx = twist_.vx * dt;
+    dy = twist_.vy * dt;
+  } else {
+    const double sn = std::sin(th), cs = std::cos(th);
+    dx = (twist_.vx * sn + twist_.vy * (cs - 1.0)) / twist_.wz;
+    dy = (twist_.vx * (1.0 - cs) + twist_.vy * sn) / twist_.wz;
+  }
+  const double c = std::cos(base_yaw_), sy = std::sin(base_yaw_);
+  base_x_ += c * dx - sy * dy;
+  base_y_ += sy * dx + c * dy;
+  base_yaw_ += th;
+}
+
+Eigen::Vector2d LegTracker::to_world(const Eigen::Vector2d& p) const noexcept {
+  const double c = std::cos(base_yaw_), sy = std::sin(base_yaw_);
+  return {base_x_ + c * p.x() - sy * p.y(), base_y_ + sy * p.x() + c * p.y()};
+}
+
+void LegTracker::update_world(Track& t, const Eigen::Vector2d& z, double sigma) noexcept {
+  if (!odom_ok_) return;
+  if (!t.world_ok) {
+    // Started from the base-frame CA filter (or the CV filter's state): position and
+    // velocity into the odometry frame, v_w = R (v_b + w x r_b) + R v_base.
+    const Eigen::Vector2d pb = config_.tracking.velocity_jerk_sigma > 0.0 ? t.ca.position() : t.kf.position();
+    const Eigen::Vector2d vb = config_.tracking.velocity_jerk_sigma > 0.0 ? t.ca.velocity() : t.kf.velocity();
+    const Eigen::Vector2d ab = config_.tracking.velocity_jerk_sigma > 0.0 ? t.ca.acceleration()
+                                                                          : Eigen::Vector2d::Zero();
+    const Eigen::Rotation2Dd R(base_yaw_);
+    const Eigen::Vector2d vrel = vb + Eigen::Vector2d(twist_.vx - twist_.wz * pb.y(),
+                                                      twist_.vy + twist_.wz * pb.x());
+    LegImm::State x;
+    x.row(0) = to_world(pb).transpose();
+    x.row(1) = (R * vrel).transpose();
+    x.row(2) = (R * ab).transpose();
+    LegImm::Matrix3 P = LegImm::Matrix3::Zero();
+    if (config_.tracking.velocity_jerk_sigma > 0.0) {
+      P = t.ca.covariance();
+    } else {
+      P(0, 0) = t.kf.covariance()(0, 0);
+      P(1, 1) = t.kf.covariance()(2, 2);
+      P(2, 2) = 100.0;
+    }
+    t.world.reset(x, P, 0.5);
+    t.world_ok = true;
+    t.world_updates = 0;
+  }
+  t.world.update(to_world(z), sigma);
+  ++t.world_updates;
 }
 
 void LegTracker::set_reason(char* buf, const char* fmt, ...) noexcept {
@@ -113,6 +204,7 @@ std::int64_t LegTracker::scan_time(const ScanInput& s) const noexcept {
 void LegTracker::predict_to(std::int64_t time_ns) noexcept {
   const TrackingConfig& k = config_.tracking;
   if (time_ns <= filter_time_ns_) return;
+  if (odom_ok_) advance_base(time_ns);
   const double dt = std::min(static_cast<double>(time_ns - filter_time_ns_) * kNs, k.max_dt_s);
   filter_time_ns_ = time_ns;
   for (Track& t : tracks_) {
@@ -130,6 +222,7 @@ void LegTracker::predict_to(std::int64_t time_ns) noexcept {
     }
     t.kf.predict(dt, accel, decay);
     if (k.velocity_jerk_sigma > 0.0) t.ca.predict(dt, k.velocity_jerk_sigma, decay);
+    if (odom_ok_ && t.world_ok) t.world.predict(dt, imm_, decay);
   }
 }
 
@@ -264,6 +357,8 @@ void LegTracker::start_track(Side side, const LegCandidate& c, std::int64_t time
   t.last_seen_ns = time_ns;
   t.hidden_last_step = false;
   t.nis = 2.0;
+  t.world_ok = false;
+  t.world_updates = 0;
   ++out_.acquisitions;
 }
 
@@ -321,13 +416,28 @@ void LegTracker::acquire(std::int64_t time_ns) noexcept {
 }
 
 const LegTrackerOutput& LegTracker::step(std::int64_t time_ns, const ScanInput* scans,
-                                         std::size_t count) noexcept {
+                                         std::size_t count, const BaseTwist* odometry) noexcept {
   const TrackingConfig& k = config_.tracking;
   if (!started_) {
     started_ = true;
     last_time_ns_ = last_scan_ns_ = filter_time_ns_ = time_ns;
   }
   if (time_ns < last_time_ns_) time_ns = last_time_ns_;
+  // Odometry: with a valid twist the base pose is integrated from the filters' time on (the
+  // odometry frame starts wherever the base is when it (re)starts); without one the world
+  // filters stop and are restarted from the base-frame ones when it comes back.
+  out_.odometry = check_odometry(time_ns, odometry);
+  if (out_.odometry == OdometryStatus::kUsed) {
+    if (!odom_ok_) {
+      base_time_ns_ = filter_time_ns_;
+      for (Track& t : tracks_) t.world_ok = false;
+    }
+    odom_ok_ = true;
+    twist_ = *odometry;
+  } else {
+    odom_ok_ = false;
+    for (Track& t : tracks_) t.world_ok = false;
+  }
   const double dt = std::min(static_cast<double>(time_ns - last_time_ns_) * kNs, k.max_dt_s);
   last_time_ns_ = time_ns;
   out_.scans_used = out_.scans_stale = 0;
@@ -377,6 +487,7 @@ const LegTrackerOutput& LegTracker::step(std::int64_t time_ns, const ScanInput* 
       tr.nis += k.maneuver_gain * (std::min(nis, 100.0) - tr.nis);
       tr.kf.update(c.centre, c.sigma);
       if (k.velocity_jerk_sigma > 0.0) tr.ca.update(c.centre, c.sigma);
+      update_world(tr, c.centre, c.sigma);
       used_[static_cast<std::size_t>(match_[side])] = true;
       seen_[side] = detected_[side] = true;
     }
@@ -397,6 +508,7 @@ const LegTrackerOutput& LegTracker::step(std::int64_t time_ns, const ScanInput* 
           (c.centre - t.kf.position()).norm() <= k.gate_distance) {
         t.kf.update(c.centre, sigma);
         if (k.velocity_jerk_sigma > 0.0) t.ca.update(c.centre, sigma);
+        update_world(t, c.centre, sigma);
         seen_[side] = true;
       }
     }
@@ -469,6 +581,14 @@ void LegTracker::fill_output(std::int64_t time_ns) noexcept {
     }
     e.position = t.kf.position();
     e.velocity = config_.tracking.velocity_jerk_sigma > 0.0 ? t.ca.velocity() : t.kf.velocity();
+    if (odom_ok_ && t.world_ok && t.world_updates >= config_.odometry.warmup_updates) {
+      // Back into the base frame: r_b = R^T (p_w - b), v_b = R^T v_w - v_base - w x r_b.
+      const Eigen::Rotation2Dd Rt(-base_yaw_);
+      const Eigen::Vector2d rb = Rt * (t.world.position() - Eigen::Vector2d(base_x_, base_y_));
+      e.position = rb;
+      e.velocity = Rt * t.world.velocity() -
+                   Eigen::Vector2d(twist_.vx - twist_.wz * rb.y(), twist_.vy + twist_.wz * rb.x());
+    }
     e.covariance = t.kf.position_covariance();
     e.confidence = std::clamp(t.confidence, 0.0, 1.0);
     e.unseen_s = static_cast<double>(time_ns - t.last_seen_ns) * kNs;

@@ -77,6 +77,15 @@ LegTrackerConfig parse_leg_tracker_config(const ConfigNode& node) {
         .require(false, node.path("tracking.left_leg_side"), side, "negative_y, positive_y");
   }
   k.left_negative_y = side == "negative_y";
+  const ConfigNode o = node.child("odometry");
+  OdometryConfig& od = c.odometry;
+  od.enabled = o.get<bool>("enabled");
+  od.max_age_s = o.get<double>("max_age_s");
+  od.stance_sigma = o.get<double>("stance_sigma");
+  od.swing_jerk_sigma = o.get<double>("swing_jerk_sigma");
+  od.mean_stance_s = o.get<double>("mean_stance_s");
+  od.mean_swing_s = o.get<double>("mean_swing_s");
+  od.warmup_updates = o.get<int>("warmup_updates");
   return c;
 }
 
@@ -143,6 +152,13 @@ void validate(const LegTrackerConfig& c, const std::string& source) {
   v.in_range("tracker.tracking.max_scan_age_s", k.max_scan_age_s, 0.0, 10.0);
   v.in_range("tracker.tracking.no_scan_timeout_s", k.no_scan_timeout_s, 0.0, 60.0);
   v.in_interval("tracker.tracking.max_dt_s", k.max_dt_s, 0.0, true, 10.0, false);
+  const auto& o = c.odometry;
+  v.in_interval("tracker.odometry.max_age_s", o.max_age_s, 0.0, true, 1.0, false);
+  v.in_range("tracker.odometry.stance_sigma", o.stance_sigma, 1e-4, 1.0);
+  v.in_range("tracker.odometry.swing_jerk_sigma", o.swing_jerk_sigma, 0.1, 1e5);
+  v.in_range("tracker.odometry.mean_stance_s", o.mean_stance_s, 0.01, 100.0);
+  v.in_range("tracker.odometry.mean_swing_s", o.mean_swing_s, 0.01, 100.0);
+  v.in_range("tracker.odometry.warmup_updates", o.warmup_updates, 0, 1000);
 }
 
 }  // namespace dtr::leg_tracker

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "dtr/common/config.hpp"
@@ -69,10 +70,14 @@ void LegTrackerNode::configure() {
                        std::atan2(T.linear()(1, 0), T.linear()(0, 0))});
   }
   tracker_ = std::make_unique<LegTracker>(config_.tracker, mounts_, DecodedScan::kMaxSteps);
+  // Odometry: the base twist from the three wheels' speeds, with the robot model's omni-base
+  // kinematics (the same matrix the admittance's MotionKinematics uses).
+  wheels_to_base_ = model.wheels_to_base();
 
   participant_ = std::make_unique<Participant>(options_.dds("leg_tracker"));
   legs_writer_ = participant_->make_writer<msg::LegTracks>(topics::kLegTracks);
   scan_writer_ = participant_->make_writer<msg::LaserScan>(topics::kLaserScan);
+  joints_r_ = participant_->make_reader<msg::JointState>(topics::kJointState);
   health_ = std::make_unique<HealthReporter>(*participant_, "leg_tracker", config_.rate_hz,
                                              config_.health_period_s);
   sensors_.resize(config_.lrfs.size());
@@ -90,6 +95,7 @@ void LegTrackerNode::configure() {
   slot_stale_ = health_->add_counter("stale_scans");
   slot_proc_max_ = health_->add_counter("step_us_max");
   slot_proc_mean_ = health_->add_counter("step_us_mean");
+  slot_odometry_ = health_->add_counter("odometry");
   scan_msg_.ranges().reserve(msg::MAX_SCAN_POINTS);
   inputs_.reserve(sensors_.size());
   health_->set_state(msg::LC_INACTIVE);
@@ -123,6 +129,18 @@ void LegTrackerNode::publish_scan(const Sensor& s, const DecodedScan& scan) noex
   if (const char* e = scan_writer_.write(scan_msg_)) spdlog::warn("dtr/laser/scan not written: {}", e);
 }
 
+void LegTrackerNode::read_joint_state() noexcept {
+  if (joints_r_.take_latest(joint_msg_) == 0) return;
+  const Eigen::Vector3d w(joint_msg_.velocity()[kWheel1], joint_msg_.velocity()[kWheel2],
+                          joint_msg_.velocity()[kWheel3]);
+  const Eigen::Vector3d v = wheels_to_base_ * w;  // NaN in, NaN out: the core refuses it
+  twist_.stamp_ns = joint_msg_.header().stamp_ns();
+  twist_.vx = v.x();
+  twist_.vy = v.y();
+  twist_.wz = v.z();
+  have_twist_ = true;
+}
+
 void LegTrackerNode::step_tracker(std::int64_t mono_ns, std::int64_t wall_ns) noexcept {
   inputs_.clear();  // capacity reserved: no allocation
   std::int64_t time_ns = 0;
@@ -145,7 +163,9 @@ void LegTrackerNode::step_tracker(std::int64_t mono_ns, std::int64_t wall_ns) no
   }
   if (inputs_.empty()) time_ns = wall_ns;
   const std::int64_t t0 = monotonic_ns();
-  const LegTrackerOutput& out = tracker_->step(time_ns, inputs_.data(), inputs_.size());
+  read_joint_state();
+  const LegTrackerOutput& out =
+      tracker_->step(time_ns, inputs_.data(), inputs_.size(), have_twist_ ? &twist_ : nullptr);
   const double us = static_cast<double>(monotonic_ns() - t0) * 1e-3;
   proc_max_us_ = std::max(proc_max_us_, us);
   proc_sum_us_ += us;
@@ -198,8 +218,18 @@ void LegTrackerNode::update_health(std::int64_t wall_ns) noexcept {
   health_->set_counter(slot_losses_, static_cast<double>(out.track_losses));
   health_->set_counter(slot_confidence_, out.confidence);
   health_->set_counter(slot_stale_, static_cast<double>(stale_scans_));
-  // Current problem: the legs first (what the controller acts on), then a sensor down.
+  // Current problem: the legs first (what the controller acts on), then a sensor down, then
+  // the odometry (the tracker falls back to filtering in the base frame).
   if (out.status != TrackerStatus::kTracking && out.reason[0] != 0) problem = out.reason;
+  health_->set_counter(slot_odometry_, out.odometry == OdometryStatus::kUsed ? 1.0 : 0.0);
+  if (!problem && out.odometry != OdometryStatus::kUsed && out.odometry != OdometryStatus::kDisabled) {
+    std::snprintf(odometry_problem_, sizeof odometry_problem_,
+                  "no odometry (dtr/joints/state %s): legs filtered in the base frame",
+                  out.odometry == OdometryStatus::kMissing ? "not received"
+                  : out.odometry == OdometryStatus::kStale ? "stale"
+                                                           : "wheel velocities not finite");
+    problem = odometry_problem_;
+  }
   health_->set_last_error(problem ? problem : "");
   const std::int64_t now = monotonic_ns();
   const double period = static_cast<double>(now - period_start_ns_) * 1e-9;

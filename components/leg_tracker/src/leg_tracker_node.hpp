@@ -39,6 +39,10 @@ class LegTrackerNode : public Component {
   void publish_scan(const Sensor& s, const DecodedScan& scan) noexcept;
   void step_tracker(std::int64_t mono_ns, std::int64_t wall_ns) noexcept;
   void update_health(std::int64_t wall_ns) noexcept;
+  // The newest dtr/joints/state into the base's twist (wheel speeds through the URDF's
+  // wheels_to_base()); non-finite wheel speeds give a non-finite twist (the core then
+  // reports it invalid and falls back).
+  void read_joint_state() noexcept;
 
   CommonOptions options_;
   std::vector<std::string> lrf_arguments_;
@@ -48,6 +52,13 @@ class LegTrackerNode : public Component {
   std::unique_ptr<Participant> participant_;
   Writer<msg::LegTracks> legs_writer_;
   Writer<msg::LaserScan> scan_writer_;
+  Reader<msg::JointState> joints_r_;
+  msg::JointState joint_msg_;
+  Eigen::Matrix3d wheels_to_base_ = Eigen::Matrix3d::Zero();
+  BaseTwist twist_;
+  bool have_twist_ = false;
+  std::size_t slot_odometry_ = 0;
+  char odometry_problem_[160] = {0};
   std::unique_ptr<HealthReporter> health_;
   std::vector<Sensor> sensors_;
   msg::LegTracks legs_msg_;

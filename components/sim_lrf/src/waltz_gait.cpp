@@ -1,6 +1,7 @@
 #include "dtr/sim_lrf/waltz_gait.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace dtr::sim_lrf {
 namespace {
@@ -200,7 +201,13 @@ GaitSample WaltzGait::at(double t) const noexcept {
   bool a, b;
   feet_at(std::max(0.0, t - p_.base_lag_s), bl, br, blv, brv, a, b);
   const Eigen::Vector2d c = 0.5 * (bl + br);
-  g.base = {c.x() - p_.partner_offset, c.y(), 0.0};
+  double yaw = 0.0;
+  if (p_.base_yaw_amplitude != 0.0 && p_.base_yaw_period_s > 0.0) {
+    const double w = 2.0 * 3.14159265358979323846 / p_.base_yaw_period_s;
+    yaw = p_.base_yaw_amplitude * std::sin(w * t);
+    g.base_yaw_rate = p_.base_yaw_amplitude * w * std::cos(w * t);
+  }
+  g.base = {c.x() - p_.partner_offset, c.y(), yaw};
   g.base_vel = t >= p_.base_lag_s ? Eigen::Vector2d(0.5 * (blv + brv)) : Eigen::Vector2d::Zero();
   const double bar = 3.0 * p_.beat_s;
   g.figure_index = std::min(lesson_.size() - 1, static_cast<std::size_t>(t / bar));

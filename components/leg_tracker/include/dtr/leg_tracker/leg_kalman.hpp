@@ -57,4 +57,45 @@ class LegKalmanCA {
   Matrix3 P_ = Matrix3::Identity();
 };
 
+// Stance / swing interacting-multiple-model filter of one leg in a world (odometry) frame,
+// where a standing foot is still. Two models on the state [p, v, a] per axis:
+//  - stance: the foot stands; v = a = 0, the position a random walk of spectral density
+//    stance_sigma^2 (what the odometry's error makes a still foot appear to do);
+//  - swing: constant acceleration, white jerk swing_jerk_sigma^2 (LegKalmanCA's model).
+// Markov switching with mean dwell times mean_stance_s / mean_swing_s. Each model keeps one
+// covariance per axis (the mixing spreads differ per axis). The published estimate is the
+// probability-weighted mixture. noexcept, allocation-free.
+struct LegImmParams {
+  double stance_sigma = 0.01;      // m/sqrt(s)
+  double swing_jerk_sigma = 30.0;  // m/s^3/sqrt(Hz)
+  double mean_stance_s = 0.6;      // s
+  double mean_swing_s = 0.5;       // s
+};
+
+class LegImm {
+ public:
+  using Matrix3 = Eigen::Matrix3d;
+  using State = Eigen::Matrix<double, 3, 2>;  // rows p, v, a; columns x, y
+  static constexpr int kStance = 0;
+  static constexpr int kSwing = 1;
+
+  // Both models from one state (rows p, v, a) and a per-axis covariance; the stance model
+  // takes v = a = 0. `swing_probability` in [0, 1].
+  void reset(const State& x, const Matrix3& P, double swing_probability) noexcept;
+  // Mixing and prediction `dt` s ahead; `decay` in (0, 1] multiplies v and a (a hidden leg
+  // stands).
+  void predict(double dt, const LegImmParams& p, double decay = 1.0) noexcept;
+  void update(const Eigen::Vector2d& z, double sigma) noexcept;
+
+  Eigen::Vector2d position() const noexcept;
+  Eigen::Vector2d velocity() const noexcept;
+  double swing_probability() const noexcept { return mu_[kSwing]; }
+  const State& model_state(int m) const noexcept { return x_[m]; }
+
+ private:
+  State x_[2];
+  Matrix3 P_[2][2];  // [model][axis]
+  double mu_[2] = {0.5, 0.5};
+};
+
 }  // namespace dtr::leg_tracker

@@ -58,6 +58,23 @@ enum class TrackerStatus : std::uint8_t {
 };
 const char* tracker_status_name(TrackerStatus s) noexcept;
 
+// The base's motion from its odometry (the three omni wheels' speeds through
+// RobotModel::wheels_to_base()): its twist in the base frame at `stamp_ns`.
+struct BaseTwist {
+  std::int64_t stamp_ns = 0;  // when the wheel speeds were measured (host time base)
+  double vx = 0.0, vy = 0.0;  // m/s, base frame
+  double wz = 0.0;            // rad/s
+};
+
+enum class OdometryStatus : std::uint8_t {
+  kDisabled,  // odometry.enabled false
+  kMissing,   // no twist given
+  kStale,     // older than odometry.max_age_s (or from the future by more)
+  kInvalid,   // not finite
+  kUsed,      // the legs are filtered in the odometry frame
+};
+const char* odometry_status_name(OdometryStatus s) noexcept;
+
 struct LegEstimate {
   Eigen::Vector2d position{0.0, 0.0};  // base frame, m
   Eigen::Vector2d velocity{0.0, 0.0};  // m/s (relative to the robot)
@@ -76,6 +93,9 @@ struct LegTrackerOutput {
   Eigen::Vector2d partner_velocity{0.0, 0.0};
   double confidence = 0.0;
   TrackerStatus status = TrackerStatus::kSearching;
+  // Whether this step's twist was used (kUsed: the velocities are from the world-frame
+  // filters, else from the base-frame ones) and why not.
+  OdometryStatus odometry = OdometryStatus::kMissing;
   // Why confidence is low (a leg lost, no scans...); empty while both legs are tracked.
   char reason[128] = {0};
   // This step
@@ -104,8 +124,9 @@ class LegTracker {
   // sensor; those older than max_scan_age_s are ignored). A time earlier than the last step
   // is treated as the last step's time; the output is stamped at `time_ns`, or later when a
   // scan's beam passed the partner after it. No allocation, no exception.
-  const LegTrackerOutput& step(std::int64_t time_ns, const ScanInput* scans,
-                               std::size_t count) noexcept;
+  // `odometry` (may be null: missing) is the base's latest twist; see OdometryConfig.
+  const LegTrackerOutput& step(std::int64_t time_ns, const ScanInput* scans, std::size_t count,
+                               const BaseTwist* odometry = nullptr) noexcept;
 
   const LegTrackerOutput& output() const noexcept { return out_; }
   const LegTrackerConfig& config() const noexcept { return config_; }
@@ -123,6 +144,9 @@ class LegTracker {
     std::int64_t last_seen_ns = 0;
     bool hidden_last_step = false;
     double nis = 2.0;  // moving average of the normalised innovation squared (2 when consistent)
+    LegImm world;      // in the odometry frame, while world_ok
+    bool world_ok = false;
+    int world_updates = 0;
   };
   enum Side { kLeft = 0, kRight = 1 };
 
@@ -137,6 +161,13 @@ class LegTracker {
   void acquire(std::int64_t time_ns) noexcept;
   void start_track(Side side, const LegCandidate& c, std::int64_t time_ns) noexcept;
   void fill_output(std::int64_t time_ns) noexcept;
+  // Odometry: the twist of this step checked; the base pose integrated to `time_ns`.
+  OdometryStatus check_odometry(std::int64_t time_ns, const BaseTwist* odometry) const noexcept;
+  void advance_base(std::int64_t time_ns) noexcept;
+  // A detection (base frame) into the leg's world filter (started from the base-frame CA
+  // filter when not running).
+  void update_world(Track& t, const Eigen::Vector2d& z, double sigma) noexcept;
+  Eigen::Vector2d to_world(const Eigen::Vector2d& p) const noexcept;
   void set_reason(char* buf, const char* fmt, ...) noexcept __attribute__((format(printf, 3, 4)));
 
   LegTrackerConfig config_;
@@ -160,6 +191,12 @@ class LegTracker {
   std::array<bool, 2> detected_{};
   LegTrackerOutput out_;
   char loss_reason_[128] = {0};
+  // Odometry: the base's pose in the odometry frame at base_time_ns_, and the twist in use.
+  bool odom_ok_ = false;
+  double base_x_ = 0.0, base_y_ = 0.0, base_yaw_ = 0.0;
+  std::int64_t base_time_ns_ = 0;
+  BaseTwist twist_;
+  LegImmParams imm_;
 };
 
 }  // namespace dtr::leg_tracker

@@ -67,11 +67,28 @@ struct TrackingConfig {
   bool left_negative_y = true;           // partner faces the robot: their left leg is at -y
 };
 
+// The base's odometry (its twist from the wheels, given to step()): each leg is then also
+// filtered in the odometry (world) frame, where a standing foot is still, by a stance /
+// swing interacting-multiple-model filter (LegImm), and the published position and velocity
+// come from it, transformed back into the base frame. Without a valid twist (none given,
+// older than max_age_s, not finite, or enabled false) the base-frame filters publish as
+// before.
+struct OdometryConfig {
+  bool enabled = true;
+  double max_age_s = 0.1;          // s: an older twist is missing odometry
+  double stance_sigma = 0.01;      // m/sqrt(s): a standing foot's apparent random walk (odometry error)
+  double swing_jerk_sigma = 20.0;  // m/s^3/sqrt(Hz): white jerk of a swinging foot
+  double mean_stance_s = 0.5;      // s, mean time a foot stands (model switching)
+  double mean_swing_s = 0.3;       // s, mean time a foot swings
+  int warmup_updates = 8;          // updates in the world frame before it is published
+};
+
 struct LegTrackerConfig {
   std::vector<Eigen::Vector2d> dance_area;  // polygon, base frame
   SegmentationConfig segmentation;
   LegModelConfig legs;
   TrackingConfig tracking;
+  OdometryConfig odometry;
 };
 
 // A configuration with the defaults above and the default dance area (tests, benchmarks).

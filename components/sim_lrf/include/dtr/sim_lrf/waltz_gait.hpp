@@ -46,13 +46,18 @@ struct WaltzGaitParams {
   double partner_offset = 0.60;   // follower's centre ahead of the base centre (m)
   double base_lag_s = 0.15;
   double leg_radius = 0.05;       // for the crossing clearance
+  // The base's yaw: A sin(2 pi t / period) (0: the base never turns, as before). For
+  // exercising the rotation terms of the base-frame velocities (omega x r).
+  double base_yaw_amplitude = 0.0;  // rad
+  double base_yaw_period_s = 4.0;
 };
 
 struct GaitSample {
   Eigen::Vector2d left{0, 0}, right{0, 0};          // world, m
   Eigen::Vector2d left_vel{0, 0}, right_vel{0, 0};  // world, m/s
-  Pose2D base;                                      // base in world (yaw 0)
-  Eigen::Vector2d base_vel{0, 0};
+  Pose2D base;                                      // base in world (yaw 0 unless base_yaw_amplitude)
+  Eigen::Vector2d base_vel{0, 0};                   // world, m/s
+  double base_yaw_rate = 0.0;                       // rad/s
   bool left_swing = false, right_swing = false;
   std::size_t figure_index = 0;
   WaltzFigure figure = WaltzFigure::kForward;
