@@ -78,6 +78,9 @@ TEST(LegTrackerConfig, TheStructDefaultsAreTheFilesValues) {
   SAME(tracking.initial_confidence); SAME(tracking.confidence_gain); SAME(tracking.occluded_decay_s);
   SAME(tracking.missing_decay_s); SAME(tracking.max_scan_age_s); SAME(tracking.no_scan_timeout_s);
   SAME(tracking.max_dt_s); SAME(tracking.left_negative_y);
+  SAME(odometry.enabled); SAME(odometry.max_age_s); SAME(odometry.stance_sigma);
+  SAME(odometry.swing_jerk_sigma); SAME(odometry.mean_stance_s); SAME(odometry.mean_swing_s);
+  SAME(odometry.warmup_updates);
 #undef SAME
 }
 
@@ -104,6 +107,13 @@ TEST(LegTrackerConfig, ValuesOutOfRangeNameKeyValueAndRange) {
               HasSubstr("negative_y, positive_y"));
   EXPECT_THAT(error_of(replaced("reconnect_max_s: 2.0", "reconnect_max_s: 0.01")),
               HasSubstr("driver.reconnect_max_s"));
+  const std::string o = error_of(replaced("    max_age_s: 0.1 ", "    max_age_s: 5 "));
+  EXPECT_THAT(o, HasSubstr("tracker.odometry.max_age_s"));
+  EXPECT_THAT(o, HasSubstr("5"));
+  EXPECT_THAT(error_of(replaced("mean_swing_s: 0.3 ", "mean_swing_s: 0 ")),
+              HasSubstr("tracker.odometry.mean_swing_s"));
+  EXPECT_THAT(error_of(replaced("    enabled: true\n", "")),
+              HasSubstr("key 'tracker.odometry.enabled' is missing"));
 }
 
 TEST(LegTrackerConfig, LrfArguments) {

@@ -121,6 +121,51 @@ TEST(LegKalman, PredictionGrowsTheCovarianceAndDecaysTheVelocity) {
   EXPECT_EQ(a.state(), before);
 }
 
+TEST(LegImm, AStandingFootIsStillAndASwingIsFollowed) {
+  // 3 mm noise at 80 Hz. Standing for 1 s: the stance model wins and the velocity is ~0
+  // (a CA filter alone has ~10 cm/s of noise there); then a minimum-jerk swing of 0.25 m in
+  // 0.53 s: the swing model takes over and the velocity follows.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 0.003);
+  dtr::leg_tracker::LegImmParams p;
+  dtr::leg_tracker::LegImm imm;
+  dtr::leg_tracker::LegImm::State x = dtr::leg_tracker::LegImm::State::Zero();
+  x.row(0) << 0.6, 0.0;
+  dtr::leg_tracker::LegImm::Matrix3 P = dtr::leg_tracker::LegImm::Matrix3::Zero();
+  P.diagonal() << 1e-5, 1.0, 100.0;
+  imm.reset(x, P, 0.5);
+  const double dt = 0.0125;
+  double still2 = 0.0;
+  int m = 0;
+  for (int i = 1; i <= 80; ++i) {
+    imm.predict(dt, p);
+    imm.update(Eigen::Vector2d(0.6 + n(rng), n(rng)), 0.003);
+    if (i > 20) {
+      still2 += imm.velocity().squaredNorm();
+      ++m;
+    }
+  }
+  EXPECT_LT(std::sqrt(still2 / m), 0.01);
+  EXPECT_LT(imm.swing_probability(), 0.2);
+  const double T = 0.533, L = 0.25;
+  double swing2 = 0.0, peak_prob = 0.0;
+  m = 0;
+  for (int i = 1; i * dt <= T; ++i) {
+    const double s = i * dt / T;
+    const double pos = L * s * s * s * (10 - 15 * s + 6 * s * s);
+    const double vel = L / T * 30 * s * s * (1 - s) * (1 - s);
+    imm.predict(dt, p);
+    imm.update(Eigen::Vector2d(0.6 + pos + n(rng), n(rng)), 0.003);
+    peak_prob = std::max(peak_prob, imm.swing_probability());
+    if (s > 0.3 && s < 0.8) {
+      swing2 += (imm.velocity().x() - vel) * (imm.velocity().x() - vel);
+      ++m;
+    }
+  }
+  EXPECT_GT(peak_prob, 0.9);
+  EXPECT_LT(std::sqrt(swing2 / m), 0.15);  // peak speed 0.88 m/s
+}
+
 TEST(LegKalmanCA, FollowsAConstantAccelerationWithoutLag) {
   // A leg accelerating at 5 m/s^2 (a swing's start), 2 mm noise, 80 Hz: the CA filter's
   // velocity has no steady lag; a CV filter with the tracker's process noise lags.

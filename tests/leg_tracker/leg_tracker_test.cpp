@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <iostream>
+#include <limits>
 #include <string>
 
 #include "dtr/testing/malloc_counter.hpp"
@@ -336,14 +337,161 @@ TEST(LegTracker, StepAllocatesNothing) {
     scans.push_back(in);
   }
   dtr::testing::MallocCounter counter;
+  std::size_t n = 0;
   for (const auto& in : scans) {
     std::int64_t t = 0;
     for (const ScanInput& s : in) t = std::max(t, scan_mid_time_ns(s));
-    tracker.step(t, in.data(), in.size());
+    // With odometry (the world-frame filters) for half the steps, without for the rest.
+    BaseTwist odom;
+    odom.stamp_ns = t;
+    odom.vx = 0.05;
+    odom.wz = 0.1;
+    tracker.step(t, in.data(), in.size(), ++n < scans.size() / 2 ? &odom : nullptr);
   }
   tracker.step(tracker.output().stamp_ns + 500000000, nullptr, 0);  // losses and reasons too
   EXPECT_EQ(counter.count(), 0u);
   EXPECT_EQ(tracker.output().status, TrackerStatus::kSearching);
+}
+
+// Odometry. The robot moves (sways sideways and turns) in front of a partner standing still:
+// in the base frame both feet move, in the world they do not.
+struct MovingBase {
+  static sim_lrf::Pose2D pose(double t) {
+    return {0.02 * std::sin(2.0 * kPiT * t / 2.0), 0.10 * std::sin(2.0 * kPiT * t / 2.0),
+            0.15 * std::sin(2.0 * kPiT * t / 3.0)};
+  }
+  // The twist in the base frame (what the node computes from the wheels).
+  static BaseTwist twist(double t) {
+    const sim_lrf::Pose2D p = pose(t);
+    const Eigen::Vector2d vw(0.02 * kPiT * std::cos(kPiT * t), 0.10 * kPiT * std::cos(kPiT * t));
+    const Eigen::Vector2d vb = p.inverse().rotate(vw);
+    BaseTwist b;
+    b.stamp_ns = static_cast<std::int64_t>(std::llround(t * 1e9));
+    b.vx = vb.x();
+    b.vy = vb.y();
+    b.wz = 0.15 * (2.0 * kPiT / 3.0) * std::cos(2.0 * kPiT * t / 3.0);
+    return b;
+  }
+  // A foot still at `w` (world) seen from the base: r_b = R^T (w - b), v_b = -R^T v_base -
+  // omega x r_b.
+  static void truth(double t, const Eigen::Vector2d& w, Eigen::Vector2d& r, Eigen::Vector2d& v) {
+    const sim_lrf::Pose2D inv = pose(t).inverse();
+    const BaseTwist b = twist(t);
+    r = inv.apply(w);
+    v = Eigen::Vector2d(-b.vx + b.wz * r.y(), -b.vy - b.wz * r.x());
+  }
+  static constexpr double kPiT = 3.14159265358979323846;
+};
+
+TEST(LegTracker, AStillFootSeenFromAMovingBaseHasNoWorldVelocity) {
+  SyntheticRig rig(ust_noise(), {"lrf_left_link", "lrf_right_link"}, 5);
+  SyntheticRig rig_fb(ust_noise(), {"lrf_left_link", "lrf_right_link"}, 5);
+  rig.set_base(&MovingBase::pose);
+  rig_fb.set_base(&MovingBase::pose);
+  // The odometry 10 ms old, as the newest joint state at a step.
+  rig.set_odometry([](std::int64_t t_ns) { return MovingBase::twist(t_ns * 1e-9 - 0.01); });
+  LegTracker tracker(config(), rig.mounts()), fallback(config(), rig.mounts());
+  const auto legs = [](double) { return legs_at(kLeft, kRight); };
+  double e2 = 0.0, e2_fb = 0.0, world2 = 0.0, pos2 = 0.0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < 240; ++k) {  // 6 s
+    const LegTrackerOutput& o = rig.step(tracker, k, legs);
+    const LegTrackerOutput& fo = rig_fb.step(fallback, k, legs);
+    ASSERT_EQ(o.odometry, OdometryStatus::kUsed);
+    ASSERT_EQ(fo.odometry, OdometryStatus::kMissing);
+    ASSERT_EQ(o.status, TrackerStatus::kTracking) << o.reason;
+    if (k < 40) continue;
+    const double t = o.stamp_ns * 1e-9;
+    const BaseTwist b = MovingBase::twist(t);
+    const LegEstimate* est[2] = {&o.left, &o.right};
+    const LegEstimate* fb[2] = {&fo.left, &fo.right};
+    const Eigen::Vector2d feet[2] = {kLeft, kRight};
+    for (int s = 0; s < 2; ++s) {
+      Eigen::Vector2d r, v;
+      MovingBase::truth(t, feet[s], r, v);
+      e2 += (est[s]->velocity - v).squaredNorm();
+      e2_fb += (fb[s]->velocity - v).squaredNorm();
+      pos2 += (est[s]->position - r).squaredNorm();
+      // The published velocity back in the world: R (v_b + v_base + omega x r_b) ~ 0.
+      const Eigen::Vector2d rb = est[s]->position;
+      const Eigen::Vector2d vw = MovingBase::pose(t).rotate(
+          est[s]->velocity + Eigen::Vector2d(b.vx - b.wz * rb.y(), b.vy + b.wz * rb.x()));
+      world2 += vw.squaredNorm();
+      ++n;
+    }
+  }
+  const double rmse = std::sqrt(e2 / n), rmse_fb = std::sqrt(e2_fb / n);
+  const double world = std::sqrt(world2 / n), pos = std::sqrt(pos2 / n);
+  std::cout << "still feet from a moving base: velocity RMSE " << rmse * 100 << " cm/s with odometry, "
+            << rmse_fb * 100 << " cm/s without; world speed RMS " << world * 100
+            << " cm/s; position RMSE " << pos * 100 << " cm\n";
+  EXPECT_LT(world, 0.015);   // still in the world: ~0 (the odometry's 10 ms lag and the noise)
+  EXPECT_LT(rmse, 0.015);    // the base-frame velocity (rotation terms included) right
+  EXPECT_LT(rmse, 0.5 * rmse_fb);
+  EXPECT_LT(pos, 0.005);
+}
+
+TEST(LegTracker, WithoutValidOdometryTheBaseFrameFiltersPublish) {
+  // No twist, a stale one, a non-finite one and odometry disabled all give exactly the
+  // output of a tracker never given odometry; valid odometry that stops and comes back is
+  // used again.
+  SyntheticRig plain(ust_noise(), {"lrf_left_link", "lrf_right_link"}, 9);
+  SyntheticRig stale(ust_noise(), {"lrf_left_link", "lrf_right_link"}, 9);
+  SyntheticRig nan(ust_noise(), {"lrf_left_link", "lrf_right_link"}, 9);
+  SyntheticRig off(ust_noise(), {"lrf_left_link", "lrf_right_link"}, 9);
+  SyntheticRig gap(ust_noise(), {"lrf_left_link", "lrf_right_link"}, 9);
+  for (SyntheticRig* r : {&plain, &stale, &nan, &off, &gap}) r->set_base(&MovingBase::pose);
+  stale.set_odometry([](std::int64_t t_ns) { return MovingBase::twist(t_ns * 1e-9 - 0.2); });
+  nan.set_odometry([](std::int64_t t_ns) {
+    BaseTwist b = MovingBase::twist(t_ns * 1e-9);
+    b.vy = std::numeric_limits<double>::quiet_NaN();
+    return b;
+  });
+  off.set_odometry([](std::int64_t t_ns) { return MovingBase::twist(t_ns * 1e-9); });
+  // Valid, then 0.5 s stale (a joint-state outage), then valid again.
+  gap.set_odometry([](std::int64_t t_ns) {
+    const double t = t_ns * 1e-9;
+    return MovingBase::twist(t > 2.0 && t < 2.5 ? 1.0 : t);
+  });
+  LegTrackerConfig disabled = config();
+  disabled.odometry.enabled = false;
+  LegTracker tp(config(), plain.mounts()), ts(config(), plain.mounts()), tn(config(), plain.mounts()),
+      to(disabled, plain.mounts()), tg(config(), plain.mounts());
+  const auto legs = [](double) { return legs_at(kLeft, kRight); };
+  bool gap_seen = false;
+  double e2 = 0.0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < 160; ++k) {
+    const LegTrackerOutput& op = plain.step(tp, k, legs);
+    const LegTrackerOutput& os = stale.step(ts, k, legs);
+    const LegTrackerOutput& on = nan.step(tn, k, legs);
+    const LegTrackerOutput& oo = off.step(to, k, legs);
+    const LegTrackerOutput& og = gap.step(tg, k, legs);
+    EXPECT_EQ(op.odometry, OdometryStatus::kMissing);
+    EXPECT_EQ(os.odometry, OdometryStatus::kStale);
+    EXPECT_EQ(on.odometry, OdometryStatus::kInvalid);
+    EXPECT_EQ(oo.odometry, OdometryStatus::kDisabled);
+    for (const LegTrackerOutput* o : {&os, &on, &oo}) {
+      ASSERT_EQ(o->left.position, op.left.position) << k;
+      ASSERT_EQ(o->left.velocity, op.left.velocity) << k;
+      ASSERT_EQ(o->right.velocity, op.right.velocity) << k;
+    }
+    const double t = og.stamp_ns * 1e-9;
+    if (t > 2.0 && t < 2.5) {
+      EXPECT_EQ(og.odometry, OdometryStatus::kStale);
+      gap_seen = true;
+    }
+    if (t > 3.0) {  // back (after the world filters' restart and warm-up)
+      ASSERT_EQ(og.odometry, OdometryStatus::kUsed);
+      Eigen::Vector2d r, v;
+      MovingBase::truth(t, kLeft, r, v);
+      e2 += (og.left.velocity - v).squaredNorm();
+      ++n;
+    }
+  }
+  EXPECT_TRUE(gap_seen);
+  EXPECT_LT(std::sqrt(e2 / n), 0.015);
+  EXPECT_STREQ(odometry_status_name(OdometryStatus::kStale), "stale");
 }
 
 TEST(LegTracker, RefusesNoSensors) {

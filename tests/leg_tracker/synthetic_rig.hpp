@@ -2,7 +2,8 @@
 // Test support: the robot's two UST-10LX (mount poses from config/robot.urdf), ray-cast by
 // dtr::sim_lrf with chosen noise, turned into the tracker core's ScanInputs. The robot
 // stands at the world origin (world = base frame); the sensors are unsynchronised like the
-// real ones (the right one 11 ms behind).
+// real ones (the right one 11 ms behind). set_base() makes the robot move: the legs are then
+// given in the world and each ray cast from the base's pose at its own time.
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -45,6 +46,11 @@ class SyntheticRig {
   // Scans of period k: each laser's step 0 at k T + its phase; `legs(t)` gives the legs at
   // time t (world = base frame). Returns the tracker's output after one step with all scans.
   using Legs = std::function<sim_lrf::LegPair(double t)>;
+  using Base = std::function<sim_lrf::Pose2D(double t)>;
+  void set_base(Base base) { base_ = std::move(base); }
+  // The odometry given to each step (from the step's time, ns); none when not set.
+  using Odometry = std::function<BaseTwist(std::int64_t step_ns)>;
+  void set_odometry(Odometry odometry) { odometry_ = std::move(odometry); }
   const LegTrackerOutput& step(LegTracker& tracker, std::size_t k, const Legs& legs,
                                const sim_lrf::Scene& scene = {}) {
     inputs_.clear();
@@ -54,7 +60,7 @@ class SyntheticRig {
       Laser& l = lasers_[i];
       const double t0 = static_cast<double>(k) * T + l.phase_s;
       l.synth->synthesize_timed(scene, [&](int step, sim_lrf::Pose2D& pose, sim_lrf::LegPair& p) {
-        pose = l.mount;
+        pose = base_ ? base_(t0 + step * dt).compose(l.mount) : l.mount;
         p = legs(t0 + step * dt);
       }, l.mm.data(), l.hits.data());
       l.left_rays = l.right_rays = 0;
@@ -78,7 +84,9 @@ class SyntheticRig {
       inputs_.push_back(in);
       time_ns = std::max(time_ns, scan_mid_time_ns(in));
     }
-    return tracker.step(time_ns, inputs_.data(), inputs_.size());
+    if (!odometry_) return tracker.step(time_ns, inputs_.data(), inputs_.size());
+    const BaseTwist odom = odometry_(time_ns);
+    return tracker.step(time_ns, inputs_.data(), inputs_.size(), &odom);
   }
 
   // Rays that hit each leg in the last step, summed over the lasers.
@@ -109,6 +117,8 @@ class SyntheticRig {
   sim_lrf::SensorModel model_;
   std::vector<Laser> lasers_;
   std::vector<ScanInput> inputs_;
+  Base base_;
+  Odometry odometry_;
 };
 
 inline sim_lrf::NoiseModel noiseless() {
