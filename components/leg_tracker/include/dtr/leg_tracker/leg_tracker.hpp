@@ -25,6 +25,9 @@
 //     one on the configured side), a single lost leg near the remaining one;
 //  7. the partner's centre (mid-point) and velocity (mean of the legs') and a confidence
 //     (geometric mean of the legs').
+// With the base's odometry (a BaseTwist per step, see OdometryConfig) each leg is also
+// filtered in the odometry frame (LegImm: stance / swing), and the published position and
+// velocity come from it, back in the base frame; without it the base-frame filters publish.
 // Left and right keep their identities through crossings because association uses each
 // track's predicted position and covariance, never the current left-right order.
 #include <array>
