@@ -16,4 +16,3 @@ regression:
   admittance_config: ""   # "" = config/admittance.yaml (--admittance-config overrides)
   admittance_lesson: ""   # "" = the recording's lesson.yaml attachment, else the configuration's lesson (--lesson)
   admittance_lookahead_s: 0.05  # a step's wrench may be recorded up to this long after its command (s), [0, 10]
-  admittance_retries: 40  # re-runs that move a gains or stop delivery by 1-2 steps after a difference that follows it, [0, 1000]

@@ -89,7 +89,10 @@
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>20000000</nanosec></period></deadline>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <!-- 8, not 1: dtr-admittance applies each sample at the step its stamp says
+           (InputScheduler); a reader holding only the newest would lose one it still
+           needs whenever the controller runs late by a sample period. -->
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
@@ -109,7 +112,10 @@
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <!-- 8, not 1: dtr-admittance applies each sample at the step its stamp says
+           (InputScheduler); a reader holding only the newest would lose one it still
+           needs whenever the controller runs late by a sample period. -->
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 

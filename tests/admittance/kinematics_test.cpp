@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "dtr/admittance/command_limiter.hpp"
 #include "dtr/admittance/motion_kinematics.hpp"
@@ -140,6 +141,27 @@ TEST_F(Kinematics, WrenchAtTheSensorIntoTheMotionSpace) {
   EXPECT_NEAR(fi4[kPhi], pc2.x() * f_b.y() - pc2.y() * f_b.x(), 1e-12);
   // Unknown frame: NaN (the core rejects it).
   EXPECT_TRUE(std::isnan(map.map(9999, {1, 0, 0}, {0, 0, 0}, q)[0]));
+}
+
+// The mapper keeps its transforms while the frame and q1..q4 stay: each result must be the
+// bits a fresh mapper gives, through changes of q1..q4, of the wheels and of the frame.
+TEST_F(Kinematics, WrenchMapperCacheGivesTheUncachedBits) {
+  WrenchMapper cached(s.model, WrenchSign::partner_on_robot);
+  const auto ft = *s.model.frame_id("ft_sensor_link");
+  const auto hip = *s.model.frame_id("contact_hip_link");
+  JointPositions q{};
+  int changes = 0;
+  for (int k = 0; k < 400; ++k) {
+    if (k % 7 == 0) q[kQ1 + static_cast<std::size_t>(k % 4)] += 0.01 * (k % 3 - 1);  // the arm moves
+    q[0] += 0.013;  // the wheels always turn
+    const auto frame = k % 50 < 40 ? ft : hip;
+    const std::array<double, 3> f{10.0 + k * 0.1, -3.0, 2.0}, m{0.1, 0.2, -0.3 + k * 0.001};
+    const Axes a = cached.map(frame, f, m, q);
+    const Axes b = WrenchMapper(s.model, WrenchSign::partner_on_robot).map(frame, f, m, q);
+    ASSERT_EQ(std::memcmp(a.data(), b.data(), sizeof(double) * kAxes), 0) << "call " << k;
+    changes += k % 7 == 0;
+  }
+  EXPECT_GT(changes, 10);
 }
 
 TEST_F(Kinematics, LimiterKeepsDrivesWithinTheirLimits) {

@@ -57,7 +57,7 @@ TEST(ReplayConfig, ShippedFileLoadsAndBadValuesAreNamed) {
     return "wait_for_readers_s: 1\nlinger_s: 1\nloop_gap_s: 0\nregression:\n  cores: [" + cores +
            "]\n  ignore_fields: []\n  coach_config: \"\"\n  coach_mode: \"\"\n  student: x\n"
            "  admittance_config: \"\"\n  admittance_lesson: \"\"\n  admittance_lookahead_s: " + lookahead +
-           "\n  admittance_retries: 3\n";
+           "\n";
   };
   EXPECT_NO_THROW(ReplayConfig::from_node(ConfigNode::from_string(yaml("coach, admittance", "0.1"), "<t>")));
   try {
@@ -326,36 +326,43 @@ TEST(CoachRegressionCore, ReproducesTheNodesOutputsAndFindsAChangedGain) {
     node.initial_outputs(5, g, f);
     rec.add("dtr/coach/gains", g, 10);
     rec.add("dtr/coach/feedback", f, 11);
-    std::uint64_t t = 100;
+    // Stamps and log times 10 ms apart (couple states at 100 Hz). The live coach answers a
+    // figure end once the couple states are 100 ms past it (CoachInputOrder), so its gains
+    // and feedback are recorded after 11 more states.
+    constexpr std::uint64_t kStep = 10'000'000;
+    std::uint64_t t = 100 * kStep;
+    auto couple = [&](double err) {
+      msg::CoupleState s;
+      s.header().stamp_ns(static_cast<std::int64_t>(t));
+      std::array<double, 7> xd{}, x{};
+      xd[0] = 0.2;
+      x[0] = 0.2 - err;
+      s.xd_dot(xd);
+      s.x_dot(x);
+      rec.add("dtr/couple/state", s, t);
+      t += kStep;
+      return s;
+    };
     for (int k = 0; k < 4; ++k) {
       msg::FigureEvent e;
       e.kind(msg::FIGURE_START);
       e.figure(static_cast<msg::Figure>(msg::FIG_FORWARD + k));
       e.header().stamp_ns(static_cast<std::int64_t>(t));
-      rec.add("dtr/lesson/figure", e, t++);
+      rec.add("dtr/lesson/figure", e, t);
       node.on_figure_event(e, g, f);
-      for (int i = 0; i < 30; ++i) {
-        msg::CoupleState s;
-        s.header().stamp_ns(static_cast<std::int64_t>(t));
-        std::array<double, 7> xd{}, x{};
-        xd[0] = 0.2;
-        x[0] = 0.2 - 0.01 * (k + 1) - 0.001 * i;
-        s.xd_dot(xd);
-        s.x_dot(x);
-        rec.add("dtr/couple/state", s, t++);
-        EXPECT_EQ(node.on_couple_state(s), nullptr);
-      }
+      for (int i = 0; i < 30; ++i) EXPECT_EQ(node.on_couple_state(couple(0.01 * (k + 1) + 0.001 * i)), nullptr);
       e.kind(msg::FIGURE_END);
       e.header().stamp_ns(static_cast<std::int64_t>(t));
-      rec.add("dtr/lesson/figure", e, t++);
+      rec.add("dtr/lesson/figure", e, t);
       EXPECT_TRUE(node.on_figure_event(e, g, f).scored);
+      for (int i = 0; i < 11; ++i) EXPECT_EQ(node.on_couple_state(couple(0.0)), nullptr);  // between figures
       if (tamper && k == 2) {
         auto kd = g.kd();
         kd[1] += 1e-9;
         g.kd(kd);
       }
-      rec.add("dtr/coach/gains", g, t++);
-      rec.add("dtr/coach/feedback", f, t++);
+      rec.add("dtr/coach/gains", g, t);
+      rec.add("dtr/coach/feedback", f, t);
     }
     rec.close();
     return path;

@@ -92,9 +92,9 @@ TEST(ReplayGolden, TheSimulatedLessonThroughTheAdmittanceAndCoachCoresIsIdentica
   std::string out, err;
   ASSERT_EQ(run(replay({kAdmittanceGolden, "--regression"}), dir, 120, &out, &err), 0) << out << err;
   EXPECT_NE(out.find("regression: identical"), std::string::npos) << out;
-  EXPECT_NE(out.find("dtr/joints/command 10244"), std::string::npos) << out;
-  EXPECT_NE(out.find("dtr/couple/state 1025"), std::string::npos) << out;
-  EXPECT_NE(out.find("dtr/lesson/figure 7"), std::string::npos) << out;
+  EXPECT_NE(out.find("dtr/joints/command 10192"), std::string::npos) << out;
+  EXPECT_NE(out.find("dtr/couple/state 1019"), std::string::npos) << out;
+  EXPECT_NE(out.find("dtr/lesson/figure 6"), std::string::npos) << out;
   EXPECT_NE(out.find("dtr/coach/gains 1"), std::string::npos) << out;
   EXPECT_NE(err.find("lesson " + kAdmittanceGolden + " (attachment lesson.yaml)"), std::string::npos) << err;
   // The admittance core alone.
@@ -165,6 +165,9 @@ void drop(const std::string& out, int first, int last, int wfirst, int wlast) {
   mcap::McapWriter w;
   w.open(out, mcap::WriterOptions{});
   std::map<std::uint16_t, std::uint16_t> ids;
+  // Attachments are collected while reading (they live at the start of the file).
+  r.read([](const mcap::MessageView&) { return false; });
+  ASSERT_FALSE(r.attachments().empty());
   for (const auto& a : r.attachments()) w.add_attachment(a.name, a.media_type, a.log_time, a.create_time, a.data);
   int commands = 0, wrenches = 0;
   r.read([&](const mcap::MessageView& m) {
@@ -189,7 +192,7 @@ TEST(ReplayGolden, LostAdmittanceCommandsAreReconstructedFromTheWrenchesOrNamed)
   drop(dir + "/lost.mcap", 3000, 3003, 0, 0);
   ASSERT_EQ(run(replay({dir + "/lost.mcap", "--regression", "--cores", "admittance"}), dir, 120, &out, &err), 0)
       << out << err;
-  EXPECT_NE(out.find("dtr/joints/command 10241"), std::string::npos) << out;
+  EXPECT_NE(out.find("dtr/joints/command 10189"), std::string::npos) << out;
   EXPECT_NE(err.find("3 whose command the recording lost"), std::string::npos) << err;
   // Their wrenches lost too: which steps ran cannot be known; the core says so.
   int first_wrench = 0;

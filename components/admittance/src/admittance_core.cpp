@@ -89,8 +89,19 @@ AdmittanceCore::AdmittanceCore(const AdmittanceConfig& cfg, const RobotModel& mo
   std::snprintf(own_source_.data(), own_source_.size(), "%s", own_source.c_str());
   for (std::size_t i = 0; i < kAxes; ++i) mask_kd_[i] = cfg.axes[i].gains_from_message ? 1.0 : 0.0;
   md_ = filled(1.0);
-  const Eigen::Matrix<double, 7, 7> m = model_->motion_space_inertia(q_);
+  update_inertia();
+}
+
+void AdmittanceCore::update_inertia() noexcept {
+  bool same = md_valid_;
+  for (std::size_t i = kAxisQ1; i < kAxes && same; ++i) same = q_[i] == md_q_[i];
+  if (same) return;
+  JointPositions q{};
+  for (std::size_t i = kAxisQ1; i < kAxes; ++i) q[i] = q_[i];
+  const Eigen::Matrix<double, 7, 7> m = model_->motion_space_inertia(q);
   for (std::size_t i = 0; i < kAxes; ++i) md_[i] = m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i));
+  md_q_ = q;
+  md_valid_ = true;
 }
 
 bool AdmittanceCore::check_inputs(const CoreInputs& in, msg::StopReason& reason,
@@ -249,10 +260,7 @@ void AdmittanceCore::step(const CoreInputs& in, CoreOutputs& out) noexcept {
     for (std::size_t i = 0; i < kAxes; ++i) q_[i] = j.position[i];
     x_dot_ = kin_.from_drives(j.velocity);
     odometry_.update(j.position);
-    const Eigen::Matrix<double, 7, 7> m = model_->motion_space_inertia(q_);
-    for (std::size_t i = 0; i < kAxes; ++i) {
-      md_[i] = m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i));
-    }
+    update_inertia();
   }
   bool drives_ok = true;
   if (cfg_.safety.require_drives_enabled) {

@@ -13,6 +13,7 @@
 
 #include "admittance_commands.hpp"
 #include "dtr/admittance/admittance_core.hpp"
+#include "dtr/admittance/input_scheduler.hpp"
 #include "dtr/admittance/output_messages.hpp"
 #include "dtr/common/dds.hpp"
 #include "dtr/common/health_reporter.hpp"
@@ -45,6 +46,7 @@ class AdmittanceNode : public Component {
     cfg_.validate_against(*model_, common_.config);
     figures_ = figure_db::FigureDatabase::load_directory(cfg_.figures_dir);
     core_ = std::make_unique<AdmittanceCore>(cfg_, *model_, figures_, lesson_, kName);
+    scheduler_ = InputScheduler(cfg_.input_delay);
 
     participant_ = std::make_unique<Participant>(common_.dds(kName));
     wrench_r_ = participant_->make_reader<msg::Wrench>(topics::kWrench);
@@ -73,6 +75,7 @@ class AdmittanceNode : public Component {
     c_joint_rej_ = health_->add_counter("joints_rejected");
     c_publish_err_ = health_->add_counter("publish_errors");
     c_idle_ = health_->add_counter("clock_steps");
+    c_late_ = health_->add_counter("inputs_late");
     spdlog::info("dtr-admittance: {} mode, lesson {} ({} figures at {} bars/min, student {}), "
                  "figures from {}",
                  mode_name(cfg_.mode), lesson_path, core_->motion_generator().lesson_length(),
@@ -156,9 +159,11 @@ class AdmittanceNode : public Component {
     health_->maybe_publish(now);
   }
 
-  void read_inputs() noexcept {
-    if (joints_r_.take_latest(joint_msg_) > 0) {
-      JointInput& j = inputs_.joints;
+  // Takes every new sample into the scheduler, then the inputs due at step time t (see
+  // InputScheduler: the stamps, not the arrival, say which step uses a sample).
+  void read_inputs(std::int64_t t) noexcept {
+    while (joints_r_.take(joint_msg_)) {
+      JointInput j;
       j.present = true;
       j.stamp_ns = joint_msg_.header().stamp_ns();
       for (std::size_t i = 0; i < kAxes; ++i) {
@@ -166,6 +171,7 @@ class AdmittanceNode : public Component {
         j.velocity[i] = joint_msg_.velocity()[i];
         j.drive_state[i] = joint_msg_.drive_state()[i];
       }
+      scheduler_.push_joints(j, joint_msg_.header().seq());
     }
     const std::uint64_t wr = wrench_r_.counters().rejected.load();
     inputs_.wrench.rejected = wr != wrench_rejected_seen_;
@@ -173,24 +179,27 @@ class AdmittanceNode : public Component {
     const std::uint64_t jr = joints_r_.counters().rejected.load();
     inputs_.joints.rejected = jr != joints_rejected_seen_;
     joints_rejected_seen_ = jr;
-    inputs_.gains.fresh = gains_r_.take_latest(gains_msg_) > 0;
-    if (inputs_.gains.fresh) {
+    while (gains_r_.take(gains_msg_)) {
+      GainsInput g;
+      g.fresh = true;
       for (std::size_t i = 0; i < kAxes; ++i) {
-        inputs_.gains.kd[i] = gains_msg_.kd()[i];
-        inputs_.gains.kf[i] = gains_msg_.kf()[i];
+        g.kd[i] = gains_msg_.kd()[i];
+        g.kf[i] = gains_msg_.kf()[i];
       }
+      scheduler_.push_gains(gains_msg_.header().stamp_ns(), gains_msg_.header().seq(), g);
     }
-    inputs_.legs.fresh = legs_r_.take_latest(legs_msg_) > 0;
-    if (inputs_.legs.fresh) {
+    while (legs_r_.take(legs_msg_)) {
+      LegsInput l;
+      l.fresh = true;
       for (std::size_t i = 0; i < 2; ++i) {
-        inputs_.legs.partner_position[i] = legs_msg_.partner_position()[i];
-        inputs_.legs.partner_velocity[i] = legs_msg_.partner_velocity()[i];
+        l.partner_position[i] = legs_msg_.partner_position()[i];
+        l.partner_velocity[i] = legs_msg_.partner_velocity()[i];
       }
-      inputs_.legs.confidence = legs_msg_.confidence();
+      l.confidence = legs_msg_.confidence();
+      scheduler_.push_legs(legs_msg_.header().stamp_ns(), legs_msg_.header().seq(), l);
     }
-    inputs_.stop_count = 0;
-    while (inputs_.stop_count < CoreInputs::kMaxStops && stop_r_.take(stop_msg_)) {
-      StopInput& s = inputs_.stops[inputs_.stop_count++];
+    while (stop_r_.take(stop_msg_)) {
+      StopInput s;
       copy_fixed(s.source, stop_msg_.header().source());
       s.active = stop_msg_.active();
       s.reason = stop_msg_.reason();
@@ -199,6 +208,28 @@ class AdmittanceNode : public Component {
         spdlog::warn("dtr-admittance: stop request from {}: {} {} ({})", s.source.data(),
                      s.active ? "stop" : "clear", stop_reason_name(s.reason), s.detail.data());
       }
+      scheduler_.push_stop(stop_msg_.header().stamp_ns(), stop_msg_.header().seq(), s);
+    }
+    scheduler_.release(t, inputs_);
+    const InputScheduler::Counters& k = scheduler_.counters();
+    if (k.late != late_seen_) {
+      // Rare by design (the delays cover the transport); each one makes this run's replay
+      // inexact from that step, so say which kind and by how much.
+      late_seen_ = k.late;
+      spdlog::warn("dtr-admittance: a {} sample arrived {:.1f} ms after the step it was due at "
+                   "(input_delay; {} late so far): applied at the next step",
+                   k.last_late_kind, static_cast<double>(k.last_late_ns) * 1e-6, k.late);
+    }
+    if (k.ahead != ahead_seen_ || k.overflow != overflow_seen_) {
+      ahead_seen_ = k.ahead;
+      overflow_seen_ = k.overflow;
+      std::snprintf(schedule_problem_.data(), schedule_problem_.size(),
+                    "inputs: %llu stamped more than input_delay.max_ahead_s after the step time (a "
+                    "source clock ahead), %llu stop request(s) dropped (more than %zu pending)",
+                    static_cast<unsigned long long>(k.ahead), static_cast<unsigned long long>(k.overflow),
+                    InputScheduler::kCapacity);
+      spdlog::warn("dtr-admittance: {}", schedule_problem_.data());
+      health_->set_last_error(schedule_problem_.data());
     }
   }
 
@@ -210,7 +241,7 @@ class AdmittanceNode : public Component {
 
   void step(std::int64_t t) noexcept {
     last_step_mono_ = monotonic_ns();
-    read_inputs();
+    read_inputs(t);
     inputs_.t_ns = t;
     core_->step(inputs_, out_);
     ++steps_;
@@ -281,6 +312,7 @@ class AdmittanceNode : public Component {
     health_->set_counter(c_joint_rej_, static_cast<double>(joints_rejected_seen_));
     health_->set_counter(c_publish_err_, static_cast<double>(publish_errors_));
     health_->set_counter(c_idle_, static_cast<double>(clock_steps_));
+    health_->set_counter(c_late_, static_cast<double>(scheduler_.counters().late));
     rate_.record(last_step_mono_);
     health_->set_loop_rate(rate_.hz());
   }
@@ -300,17 +332,18 @@ class AdmittanceNode : public Component {
     bool first = true;
     while (monotonic_ns() - t0 < 3'000'000'000LL) {
       if (wrench_r_.take_latest(wrench_msg_) > 0) on_wrench_sample();
-      read_inputs();
+      const std::int64_t t = time_now();
+      read_inputs(t);
       if (first) {
-        StopInput& s = inputs_.stops[0];
+        if (inputs_.stop_count < CoreInputs::kMaxStops) ++inputs_.stop_count;
+        StopInput& s = inputs_.stops[inputs_.stop_count - 1];
         std::snprintf(s.source.data(), s.source.size(), "%s", "admittance-shutdown");
         s.active = true;
         s.reason = msg::STOP_OPERATOR;
         std::snprintf(s.detail.data(), s.detail.size(), "%s", "dtr-admittance shutting down");
-        inputs_.stop_count = 1;
         first = false;
       }
-      inputs_.t_ns = time_now();
+      inputs_.t_ns = t;
       core_->step(inputs_, out_);
       publish_command(inputs_.t_ns);
       if (out_.state == CoreState::stopped || out_.state == CoreState::waiting) break;
@@ -360,8 +393,13 @@ class AdmittanceNode : public Component {
   std::unique_ptr<HealthReporter> health_;
   std::size_t c_steps_ = 0, c_state_ = 0, c_stops_ = 0, c_refused_ = 0, c_accepted_ = 0,
               c_scale_ = 0, c_ratio_ = 0, c_figure_ = 0, c_kh_ = 0, c_dh_ = 0, c_limited_ = 0,
-              c_wrench_rej_ = 0, c_joint_rej_ = 0, c_publish_err_ = 0, c_idle_ = 0;
+              c_wrench_rej_ = 0, c_joint_rej_ = 0, c_publish_err_ = 0, c_idle_ = 0, c_late_ = 0;
 
+  InputScheduler scheduler_{InputDelayConfig{}};
+  std::uint64_t late_seen_ = 0;
+  std::uint64_t ahead_seen_ = 0;
+  std::uint64_t overflow_seen_ = 0;
+  std::array<char, 160> schedule_problem_{};
   CoreInputs inputs_{};
   CoreOutputs out_{};
   msg::Wrench wrench_msg_;

@@ -16,7 +16,24 @@ Axes WrenchMapper::map(RobotModel::FrameId frame, const std::array<double, 3>& f
                        const std::array<double, 3>& torque,
                        const JointPositions& q) const noexcept {
   if (frame >= model_.frames().size()) return filled(std::numeric_limits<double>::quiet_NaN());
-  const Eigen::Isometry3d t = model_.frame_in_base(frame, q);
+  const auto& frames = model_.frames();
+  if (!cache_.valid || cache_.frame != frame) {
+    cache_.valid = false;
+    cache_.frame = frame;
+    cache_.mask = frames[frame].moved_by;
+    for (std::size_t j = kQ1; j < kAxes; ++j) cache_.mask |= frames[joint_frame_[j]].moved_by;
+  }
+  bool same = cache_.valid;
+  for (std::size_t j = 0; j < kAxes && same; ++j) {
+    if ((cache_.mask & (1u << j)) && !(q[j] == cache_.q[j])) same = false;
+  }
+  if (!same) {
+    cache_.sensor = model_.frame_in_base(frame, q);
+    for (std::size_t j = kQ1; j < kAxes; ++j) cache_.joint[j] = model_.frame_in_base(joint_frame_[j], q);
+    cache_.q = q;
+    cache_.valid = true;
+  }
+  const Eigen::Isometry3d& t = cache_.sensor;
   const Eigen::Vector3d f = sign_ * (t.linear() * Eigen::Vector3d(force[0], force[1], force[2]));
   const Eigen::Vector3d m =
       sign_ * (t.linear() * Eigen::Vector3d(torque[0], torque[1], torque[2])) +
@@ -26,8 +43,8 @@ Axes WrenchMapper::map(RobotModel::FrameId frame, const std::array<double, 3>& f
   out[kY] = f.y();
   out[kPhi] = m.z();
   for (std::size_t j = kQ1; j < kAxes; ++j) {
-    const Eigen::Isometry3d jt = model_.frame_in_base(joint_frame_[j], q);
-    const auto& fr = model_.frames()[joint_frame_[j]];
+    const Eigen::Isometry3d& jt = cache_.joint[j];
+    const auto& fr = frames[joint_frame_[j]];
     const Eigen::Vector3d a = jt.linear() * fr.axis;
     out[j] = fr.prismatic ? f.dot(a) : (m - jt.translation().cross(f)).dot(a);
   }

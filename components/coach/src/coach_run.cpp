@@ -13,10 +13,12 @@
 
 #include "coach_commands.hpp"
 #include "dtr/coach/coach_node.hpp"
+#include "dtr/coach/coach_input_order.hpp"
 #include "dtr/common/cli.hpp"
 #include "dtr/common/dds.hpp"
 #include "dtr/common/health_reporter.hpp"
 #include "dtr/common/lifecycle.hpp"
+#include "dtr/common/periodic_loop.hpp"
 #include "dtr/common/topics.hpp"
 
 namespace dtr::coach {
@@ -59,6 +61,8 @@ class CoachComponent : public Component {
     c_rej_samples_ = health_->add_counter("rejected_samples");
     c_rej_events_ = health_->add_counter("rejected_events");
     c_cps_ = health_->add_counter("cps");
+    c_missed_ = health_->add_counter("couple_states_missed");
+    c_late_ = health_->add_counter("events_late");
     // Latched: the controller starts with this student's gains, the face with their CPS.
     node_->initial_outputs(wall_time_ns(), gains_, feedback_);
     publish(true, true);
@@ -68,24 +72,34 @@ class CoachComponent : public Component {
     ReadLoop loop;
     // Samples are taken from the DataReaders directly (not Reader::take, which drops an
     // invalid sample silently) so that CoachNode validates each one and says why.
+    // Both topics go through `order_`, which releases them in stamp order, so which states
+    // score a figure follows from the stamps, not from how the two topics interleaved.
     loop.on_data(couple_, [this] {
       eprosima::fastdds::dds::SampleInfo info;
-      while (couple_.raw()->take_next_sample(&couple_sample_, &info) ==
-             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      while (!loop_stop_ && couple_.raw()->take_next_sample(&couple_in_, &info) ==
+                                eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
-        if (const char* why = node_->on_couple_state(couple_sample_)) sample_rejected(why);
+        count_missed(couple_in_.header().seq());
+        while (!order_.push(couple_in_, monotonic_ns())) handle_next(true);  // full: the oldest first
+        while (!loop_stop_ && handle_next(false)) {
+        }
       }
     });
     loop.on_data(figures_, [this] {
       eprosima::fastdds::dds::SampleInfo info;
-      while (!loop_stop_ && figures_.raw()->take_next_sample(&figure_sample_, &info) ==
+      while (!loop_stop_ && figures_.raw()->take_next_sample(&event_in_, &info) ==
                                 eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) handle_event(loop_stop_);
+        if (!info.valid_data) continue;
+        while (!order_.push(event_in_, monotonic_ns())) handle_next(true);
       }
     });
     loop.run(std::chrono::milliseconds(200),
              [this] { return !StopSignal::requested() && !loop_stop_; },
              [this] { report(); });
+    // Stopping: the events still held are scored with the couple states that came (nothing
+    // learned is lost).
+    while (!failed_ && handle_next(true)) {
+    }
     if (failed_) return 1;
     return 0;
   }
@@ -167,14 +181,45 @@ class CoachComponent : public Component {
     if (health_) health_->set_last_error(why);
   }
 
+  // The next input `order_` releases (any held one with `flush`); false: none.
+  bool handle_next(bool flush) {
+    switch (order_.next(couple_sample_, figure_sample_, flush)) {
+      case CoachInputOrder::Kind::couple_state:
+        if (const char* why = node_->on_couple_state(couple_sample_)) sample_rejected(why);
+        return true;
+      case CoachInputOrder::Kind::figure_event:
+        handle_event(loop_stop_);
+        return true;
+      case CoachInputOrder::Kind::none:
+        break;
+    }
+    return false;
+  }
+
+  // A couple state's seq counts the controller's decimated steps: a gap is a sample this
+  // reader lost (best effort) that a recorder may have, so a replay would score it.
+  void count_missed(std::uint64_t seq) {
+    if (last_couple_seq_ != 0 && seq > last_couple_seq_ + 1) couple_missed_ += seq - last_couple_seq_ - 1;
+    last_couple_seq_ = seq;
+  }
+
   void report() {
     republish_for_new_readers();
+    // No couple state has reached a held event's stamp for a while (the controller stopped
+    // publishing): score it with what came.
+    if (order_.waited(monotonic_ns()) > CoachInputOrder::kHoldTimeoutNs) {
+      spdlog::info("couple states stopped: handling the {} held input(s)", order_.held());
+      while (!loop_stop_ && handle_next(true)) {
+      }
+    }
     if (!health_) return;
     health_->set_state(msg::LC_ACTIVE);
     health_->set_counter(c_scored_, static_cast<double>(node_->coach().session().scored));
     health_->set_counter(c_rej_samples_, static_cast<double>(node_->rejected_samples()));
     health_->set_counter(c_rej_events_, static_cast<double>(node_->rejected_events()));
     health_->set_counter(c_cps_, node_->coach().student().cps.cps);
+    health_->set_counter(c_missed_, static_cast<double>(couple_missed_));
+    health_->set_counter(c_late_, static_cast<double>(order_.late_events()));
     health_->maybe_publish(wall_time_ns());
   }
 
@@ -188,8 +233,13 @@ class CoachComponent : public Component {
   Writer<msg::AdmittanceGains> gains_w_;
   Writer<msg::CoachFeedback> feedback_w_;
   std::optional<HealthReporter> health_;
-  std::size_t c_scored_ = 0, c_rej_samples_ = 0, c_rej_events_ = 0, c_cps_ = 0;
+  std::size_t c_scored_ = 0, c_rej_samples_ = 0, c_rej_events_ = 0, c_cps_ = 0, c_missed_ = 0, c_late_ = 0;
+  CoachInputOrder order_;
+  std::uint64_t last_couple_seq_ = 0;
+  std::uint64_t couple_missed_ = 0;
+  msg::CoupleState couple_in_;
   msg::CoupleState couple_sample_;
+  msg::FigureEvent event_in_;
   msg::FigureEvent figure_sample_;
   msg::AdmittanceGains gains_;
   msg::CoachFeedback feedback_;

@@ -1,5 +1,6 @@
 #include "dtr/replay/admittance_regression_core.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -40,16 +41,15 @@ AdmittanceSetup AdmittanceSetup::load(const std::string& config_path, const std:
   return s;
 }
 
-AdmittanceRegressionCore::AdmittanceRegressionCore(const AdmittanceSetup& setup, double lookahead_s,
-                                                   std::map<std::uint64_t, int> gains_shift)
+AdmittanceRegressionCore::AdmittanceRegressionCore(const AdmittanceSetup& setup, double lookahead_s)
     : setup_(setup),
       inputs_{topics::kWrench.name, topics::kJointState.name, topics::kLegTracks.name, topics::kGains.name,
               topics::kStop.name, topics::kJointCommand.name, topics::kCoupleState.name, topics::kHealth.name},
       outputs_{topics::kJointCommand.name, topics::kCoupleState.name, topics::kFigureEvent.name,
                topics::kStop.name},
       lookahead_ns_(static_cast<std::uint64_t>(lookahead_s * 1e9)),
-      gains_shift_(std::move(gains_shift)),
-      decimation_(setup.config.output.couple_state_decimation) {
+      decimation_(setup.config.output.couple_state_decimation),
+      scheduler_(setup.config.input_delay) {
   if (decimation_ == 0) decimation_ = 1;
   core_ = std::make_unique<AdmittanceCore>(setup_.config, *setup_.model, setup_.figures, setup_.lesson, kSource);
 }
@@ -82,9 +82,15 @@ void AdmittanceRegressionCore::feed(const std::string& topic, std::uint64_t log_
   if (!problem_.empty()) return;
   if (topic == topics::kHealth.name) {
     // The controller's health going inactive after it ran: the shutdown ramp starts.
-    if (have_first_ && shutdown_log_ == 0 && tools::deserialize_payload(data, size, health_msg_) &&
-        std::strcmp(health_msg_.header().source().c_str(), kSource) == 0 && health_msg_.state() == msg::LC_INACTIVE) {
-      shutdown_log_ = log_time_ns;
+    if (!tools::deserialize_payload(data, size, health_msg_) ||
+        std::strcmp(health_msg_.header().source().c_str(), kSource) != 0) {
+      return;
+    }
+    if (have_first_ && shutdown_log_ == 0 && health_msg_.state() == msg::LC_INACTIVE) shutdown_log_ = log_time_ns;
+    for (const msg::Counter& c : health_msg_.counters()) {
+      if (c.name() != "inputs_late" || !(c.value() > static_cast<double>(late_recorded_))) continue;
+      if (late_recorded_ == 0) late_recorded_at_ = log_time_ns;
+      late_recorded_ = static_cast<std::uint64_t>(c.value());
     }
     return;
   }
@@ -102,13 +108,9 @@ void AdmittanceRegressionCore::feed(const std::string& topic, std::uint64_t log_
       }
     }
   } else if (topic == topics::kCoupleState.name) {
-    // The recorded x_dot identifies the joint state of its step (choose_joints).
     tools::SampleHeaderView h;
-    if (tools::read_sample_header(data, size, h) && h.source == kSource &&
-        tools::deserialize_payload(data, size, couple_msg_)) {
-      Axes x{};
-      for (std::size_t i = 0; i < kAxes; ++i) x[i] = couple_msg_.x_dot()[i];
-      couple_x_dot_[h.seq] = x;
+    if (tools::read_sample_header(data, size, h) && h.source == kSource) {
+      couple_recorded_max_ = std::max(couple_recorded_max_, h.seq);
     }
   } else if (topic == topics::kWrench.name) {
     if (!tools::deserialize_payload(data, size, wrench_msg_)) {
@@ -130,63 +132,64 @@ void AdmittanceRegressionCore::feed(const std::string& topic, std::uint64_t log_
   } else if (topic == topics::kJointState.name) {
     if (!tools::deserialize_payload(data, size, joint_msg_)) {
       ++undecodable_;
+    } else if (validate_message(joint_msg_) != nullptr) {
+      joints_rejected_.push_back(order);
     } else {
       const msg::JointState& m = joint_msg_;
-      auto& p = joints_.emplace_back();
-      p.order = order;
-      p.valid = validate_message(m) == nullptr;
-      p.sample.stamp_ns = m.header().stamp_ns();
+      JointInput j;
+      j.present = true;
+      j.stamp_ns = m.header().stamp_ns();
       for (std::size_t i = 0; i < kAxes; ++i) {
-        p.sample.position[i] = m.position()[i];
-        p.sample.velocity[i] = m.velocity()[i];
-        p.sample.drive_state[i] = m.drive_state()[i];
+        j.position[i] = m.position()[i];
+        j.velocity[i] = m.velocity()[i];
+        j.drive_state[i] = m.drive_state()[i];
       }
+      scheduler_.push_joints(j, m.header().seq());
     }
   } else if (topic == topics::kLegTracks.name) {
     if (!tools::deserialize_payload(data, size, legs_msg_)) {
       ++undecodable_;
+    } else if (validate_message(legs_msg_) != nullptr) {
+      ++rejected_inputs_;
     } else {
       const msg::LegTracks& m = legs_msg_;
-      auto& p = legs_.emplace_back();
-      p.order = order;
-      p.valid = validate_message(m) == nullptr;
+      LegsInput l;
+      l.fresh = true;
       for (std::size_t i = 0; i < 2; ++i) {
-        p.sample.position[i] = m.partner_position()[i];
-        p.sample.velocity[i] = m.partner_velocity()[i];
+        l.partner_position[i] = m.partner_position()[i];
+        l.partner_velocity[i] = m.partner_velocity()[i];
       }
-      p.sample.confidence = m.confidence();
+      l.confidence = m.confidence();
+      scheduler_.push_legs(m.header().stamp_ns(), m.header().seq(), l);
     }
   } else if (topic == topics::kGains.name) {
-    ++gains_count_;
     if (!tools::deserialize_payload(data, size, gains_msg_)) {
       ++undecodable_;
+    } else if (validate_message(gains_msg_) != nullptr) {
+      ++rejected_inputs_;
     } else {
       const msg::AdmittanceGains& m = gains_msg_;
-      auto& p = gains_.emplace_back();
-      p.order = order;
-      p.sample.index = gains_count_ - 1;
-      if (auto it = gains_shift_.find(gains_count_ - 1); it != gains_shift_.end()) p.sample.shift = it->second;
-      p.valid = validate_message(m) == nullptr;
+      GainsInput g;
+      g.fresh = true;
       for (std::size_t i = 0; i < kAxes; ++i) {
-        p.sample.kd[i] = m.kd()[i];
-        p.sample.kf[i] = m.kf()[i];
+        g.kd[i] = m.kd()[i];
+        g.kf[i] = m.kf()[i];
       }
+      scheduler_.push_gains(m.header().stamp_ns(), m.header().seq(), g);
     }
   } else if (topic == topics::kStop.name) {
-    ++stop_count_;
     if (!tools::deserialize_payload(data, size, stop_in_msg_)) {
       ++undecodable_;
+    } else if (validate_message(stop_in_msg_) != nullptr) {
+      ++rejected_inputs_;
     } else {
       const msg::StopRequest& m = stop_in_msg_;
-      auto& p = stops_.emplace_back();
-      p.order = order;
-      p.valid = validate_message(m) == nullptr;
-      p.sample.index = kStopKey + stop_count_ - 1;
-      if (auto it = gains_shift_.find(p.sample.index); it != gains_shift_.end()) p.sample.shift = it->second;
-      copy_fixed(p.sample.in.source, m.header().source());
-      p.sample.in.active = m.active();
-      p.sample.in.reason = m.reason();
-      copy_fixed(p.sample.in.detail, m.detail());
+      StopInput st;
+      copy_fixed(st.source, m.header().source());
+      st.active = m.active();
+      st.reason = m.reason();
+      copy_fixed(st.detail, m.detail());
+      scheduler_.push_stop(m.header().stamp_ns(), m.header().seq(), st);
     }
   }
   run_ready(log_time_ns, false, out);
@@ -203,13 +206,10 @@ void AdmittanceRegressionCore::finish(std::vector<CoreOutput>& out) {
 void AdmittanceRegressionCore::run_ready(std::uint64_t now_log, bool all, std::vector<CoreOutput>& out) {
   while (!schedule_.empty() && problem_.empty()) {
     const Scheduled s = schedule_.front();
-    const bool have_wrench = wrenches_.count(s.t) > 0;
-    const bool couple_step = s.seq % decimation_ == 0;
-    const bool have_couple = !couple_step || couple_x_dot_.count(s.seq / decimation_) > 0;
-    // Every step waits for the lookahead: a gains sample recorded just after the command may
-    // belong to it (gains_shift_, gains_suspect()).
-    (void)have_couple;
+    // Every step waits for the lookahead: its wrench, or a sample due at it, may be recorded
+    // after the command.
     if (!all && now_log < s.log_time + lookahead_ns_) return;
+    const bool have_wrench = wrenches_.count(s.t) > 0;
     schedule_.pop_front();
     if (steps_ > 0 && s.seq != last_seq_ + 1) {
       if (s.seq <= last_seq_) {
@@ -258,167 +258,27 @@ void AdmittanceRegressionCore::use_wrench(const WrenchData& m) {
   w.frame = frame_id_;
 }
 
-// The node's read_inputs(): what its readers hold when the step runs = what the recorder
-// received before the command (KEEP_LAST 1 readers: the newest valid sample of each topic;
-// stop requests one at a time, up to CoreInputs::kMaxStops per step).
-void AdmittanceRegressionCore::use_joints(const JointData& m) {
-  JointInput& j = in_.joints;
-  j.present = true;
-  j.stamp_ns = m.stamp_ns;
-  j.position = m.position;
-  j.velocity = m.velocity;
-  j.drive_state = m.drive_state;
-}
-
-// Joint states: joints_[0, joint_next_) were taken (kept as candidates: the node may not
-// have received a sample yet that the recorder had), [joint_next_, end) not yet.
-void AdmittanceRegressionCore::take_joints(std::size_t upto) {
-  bool rejected = false;
-  for (; joint_next_ < upto; ++joint_next_) {
-    if (!joints_[joint_next_].valid) {
-      rejected = true;
+// The node's read_inputs(): its readers count the samples that fail validation as they
+// arrive (flagged at the next step: here the first command recorded after them); the valid
+// ones went through the scheduler, which decides by their stamps.
+void AdmittanceRegressionCore::read_inputs(const Scheduled& s) {
+  auto rejected_before = [&](std::deque<std::uint64_t>& orders) {
+    bool any = false;
+    while (!orders.empty() && orders.front() < s.order) {
+      any = true;
       ++rejected_inputs_;
+      orders.pop_front();
     }
-  }
-  in_.joints.rejected = rejected;
-  while (joint_next_ > kJointHistory) {
-    joints_.pop_front();
-    --joint_next_;
-  }
-}
-
-// The newest valid joint state in [0, end), or -1.
-long AdmittanceRegressionCore::latest_joints(std::size_t end) const {
-  for (std::size_t i = end; i > 0; --i) {
-    if (joints_[i - 1].valid) return static_cast<long>(i - 1);
-  }
-  return -1;
-}
-
-// Candidates, most likely first: the latest joint state recorded before the command, the
-// ones recorded after it (the node got them before the recorder did), then the earlier ones
-// (the node got the later ones after the step). The first whose velocities give the
-// recorded x_dot is the one; without a match (or without the recorded couple state) the
-// receive order.
-void AdmittanceRegressionCore::choose_joints(const Scheduled& s) {
-  std::size_t end = joint_next_;
-  while (end < joints_.size() && joints_[end].order < s.order) ++end;
-  const long def = latest_joints(end);
-  long chosen = def;
-  auto xd = couple_x_dot_.find(s.seq / decimation_);
-  couple_recorded_ = xd != couple_x_dot_.end();
-  if (xd != couple_x_dot_.end()) {
-    const Axes want = xd->second;
-    couple_x_dot_.erase(couple_x_dot_.begin(), std::next(xd));
-    const auto& kin = core_->kinematics();
-    auto gives = [&](long i) {
-      if (i < 0 || !joints_[static_cast<std::size_t>(i)].valid) return false;
-      return kin.from_drives(joints_[static_cast<std::size_t>(i)].sample.velocity) == want;
-    };
-    std::vector<long> order{def};
-    for (std::size_t i = end; i < joints_.size(); ++i) order.push_back(static_cast<long>(i));
-    for (long i = def - 1; i >= 0; --i) order.push_back(i);
-    bool matched = false;
-    for (long c : order) {
-      if (gives(c)) {
-        chosen = c;
-        matched = true;
-        break;
-      }
-    }
-    if (matched) {
-      ++joints_matched_;
-      if (chosen != def) ++joints_reordered_;
-    } else {
-      ++joints_unmatched_;
-      chosen = def;
-    }
-  }
-  if (chosen >= 0) use_joints(joints_[static_cast<std::size_t>(chosen)].sample);
-  take_joints(chosen >= 0 ? static_cast<std::size_t>(chosen) + 1 : end);
-}
-
-void AdmittanceRegressionCore::read_inputs(const Scheduled& s, bool couple_step) {
-  if (couple_step) {
-    choose_joints(s);
-  } else {
-    std::size_t end = joint_next_;
-    while (end < joints_.size() && joints_[end].order < s.order) ++end;
-    const long latest = latest_joints(end);
-    // Only a sample not taken yet is new (the node's take_latest returns nothing else).
-    if (latest >= static_cast<long>(joint_next_)) use_joints(joints_[static_cast<std::size_t>(latest)].sample);
-    take_joints(end);
-  }
-  read_inputs_others(s.order);
-  prev_orders_[1] = prev_orders_[0];
-  prev_orders_[0] = s.order;
-}
-
-void AdmittanceRegressionCore::read_inputs_others(std::uint64_t before) {
-  bool wrench_rejected = false;
-  while (!wrench_rejected_.empty() && wrench_rejected_.front() < before) {
-    wrench_rejected = true;
-    ++rejected_inputs_;
-    wrench_rejected_.pop_front();
-  }
-  in_.wrench.rejected = wrench_rejected;
-  in_.gains.fresh = false;
-  // A gains sample is delivered at the first step whose command the recorder got after it,
-  // moved by its shift: -1 = the step before (command order of the next step), +1 = after.
-  auto due = [&](const auto& p) {
-    const int sh = p.sample.shift;
-    if (sh == 0) return p.order < before;
-    if (sh > 0) {
-      const std::uint64_t b = sh == 1 ? prev_orders_[0] : prev_orders_[1];
-      return b != 0 && p.order < b;
-    }
-    const std::size_t ahead = static_cast<std::size_t>(-sh) - 1;
-    if (ahead >= schedule_.size()) return true;
-    return p.order < schedule_[ahead].order;
+    return any;
   };
-  while (!gains_.empty() && due(gains_.front())) {
-    const auto& p = gains_.front();
-    last_gains_index_ = static_cast<long long>(p.sample.index);
-    last_gains_seq_ = last_seq_ + 1;
-    if (p.valid) {
-      in_.gains.fresh = true;
-      in_.gains.kd = p.sample.kd;
-      in_.gains.kf = p.sample.kf;
-    } else {
-      ++rejected_inputs_;
-    }
-    gains_.pop_front();
-  }
-  in_.legs.fresh = false;
-  while (!legs_.empty() && legs_.front().order < before) {
-    const auto& p = legs_.front();
-    if (p.valid) {
-      in_.legs.fresh = true;
-      in_.legs.partner_position = p.sample.position;
-      in_.legs.partner_velocity = p.sample.velocity;
-      in_.legs.confidence = p.sample.confidence;
-    } else {
-      ++rejected_inputs_;
-    }
-    legs_.pop_front();
-  }
-  in_.stop_count = 0;
-  while (in_.stop_count < CoreInputs::kMaxStops && !stops_.empty() && due(stops_.front())) {
-    const auto& p = stops_.front();
-    last_gains_index_ = static_cast<long long>(p.sample.index);
-    last_gains_seq_ = last_seq_ + 1;
-    if (p.valid) {
-      in_.stops[in_.stop_count++] = p.sample.in;
-    } else {
-      ++rejected_inputs_;
-    }
-    stops_.pop_front();
-  }
+  in_.wrench.rejected = rejected_before(wrench_rejected_);
+  in_.joints.rejected = rejected_before(joints_rejected_);
+  scheduler_.release(s.t, in_);
 }
 
 void AdmittanceRegressionCore::run_step(const Scheduled& s, bool wrench_step, std::vector<CoreOutput>& out,
                                         bool recorded_command) {
-  read_inputs(s, s.seq % decimation_ == 0);
+  read_inputs(s);
   if (wrench_step) {
     auto it = wrenches_.find(s.t);
     use_wrench(it->second);
@@ -464,23 +324,13 @@ void AdmittanceRegressionCore::publish(std::int64_t t, std::uint64_t step_seq, s
   }
 
   // The node counts its steps from its start: step number = the command's seq.
-  if (step_seq % decimation_ == 0 && (!finishing_ || couple_recorded_)) {
+  // At the end, the recording may have stopped before the couple state of the last steps.
+  if (step_seq % decimation_ == 0 && (!finishing_ || step_seq / decimation_ <= couple_recorded_max_)) {
     msg::CoupleState& c = couple_msg_;
     admittance::fill_couple_state(out_, t, c);
     c.header().seq(step_seq / decimation_);
     emit(topics::kCoupleState.name, c);
   }
-}
-
-long long AdmittanceRegressionCore::shift_suspect(std::uint64_t window) const noexcept {
-  // A gains or stop sample recorded (within the lookahead) but not delivered yet: it may
-  // belong to the step that differs.
-  if (!gains_.empty() && (stops_.empty() || gains_.front().order < stops_.front().order)) {
-    return static_cast<long long>(gains_.front().sample.index);
-  }
-  if (!stops_.empty()) return static_cast<long long>(stops_.front().sample.index);
-  if (last_gains_index_ < 0 || last_seq_ > last_gains_seq_ + window) return -1;
-  return last_gains_index_;
 }
 
 std::string AdmittanceRegressionCore::notes() const {
@@ -498,16 +348,19 @@ std::string AdmittanceRegressionCore::notes() const {
   } else {
     add("no dtr/joints/command of " + std::string(kSource) + " in the recording: nothing to step on");
   }
-  if (joints_matched_ + joints_unmatched_ > 0) {
-    add("joint state of " + std::to_string(joints_matched_) + " couple-state step(s) identified by x_dot (" +
-        std::to_string(joints_reordered_) + " not the latest recorded before the command), " +
-        std::to_string(joints_unmatched_) + " without a match");
+  const InputScheduler::Counters& k = scheduler_.counters();
+  if (k.late > 0) {
+    add(std::to_string(k.late) + " recorded input(s) came more than the lookahead after the step they were due at "
+        "(applied at the next step, as the controller does)");
   }
-  for (const auto& [g, sh] : gains_shift_) {
-    add(std::string(g >= kStopKey ? "dtr/safety/stop" : "dtr/coach/gains") + " sample #" +
-        std::to_string((g >= kStopKey ? g - kStopKey : g) + 1) + " delivered " + std::to_string(sh < 0 ? -sh : sh) +
-        " step(s) " + (sh < 0 ? "before" : "after") + " the first command the recorder received after it "
-        "(found by trying: the controller does not publish which step took it)");
+  if (k.ahead > 0) add(std::to_string(k.ahead) + " input(s) stamped more than input_delay.max_ahead_s after the step time");
+  if (k.overflow > 0) add(std::to_string(k.overflow) + " stop request(s) dropped: more than the scheduler holds were pending");
+  if (late_recorded_ > 0) {
+    add("the controller counted " + std::to_string(late_recorded_) + " input(s) that reached it after their due step "
+        "(health inputs_late; the first in its health at log time " + std::to_string(late_recorded_at_) +
+        " ns): it applied each at the step after it arrived, not where its stamp says, which a "
+        "recording does not hold (a difference after such a step is expected; a late gains sample before the "
+        "lesson starts changes nothing)");
   }
   if (shutdown_log_ != 0) {
     add("the controller announced its shutdown at log time " + std::to_string(shutdown_log_) + " ns: " +

@@ -14,7 +14,7 @@
 namespace dtr::replay {
 
 CoachRegressionCore::CoachRegressionCore(const coach::CoachConfig& cfg, const std::string& student)
-    : inputs_{topics::kCoupleState.name, topics::kFigureEvent.name},
+    : inputs_{topics::kCoupleState.name, topics::kFigureEvent.name, topics::kHealth.name},
       outputs_{topics::kGains.name, topics::kFeedback.name} {
   const char* tmp = std::getenv("TMPDIR");
   std::string tmpl = std::string(tmp && *tmp ? tmp : "/tmp") + "/dtr-replay-coach-XXXXXX";
@@ -33,43 +33,86 @@ CoachRegressionCore::~CoachRegressionCore() {
   ::rmdir(dir_.c_str());
 }
 
-void CoachRegressionCore::feed(const std::string& topic, std::uint64_t, const std::uint8_t* data,
+void CoachRegressionCore::feed(const std::string& topic, std::uint64_t log_time_ns, const std::uint8_t* data,
                                std::size_t size, std::vector<CoreOutput>& out) {
+  const auto now = static_cast<std::int64_t>(log_time_ns);
+  // The live coach's timeout (its clock ~ the recorder's): held inputs handled when the couple
+  // states paused, before what came after the pause.
+  if (order_.waited(now) > coach::CoachInputOrder::kHoldTimeoutNs) {
+    while (handle_next(true, out)) {
+    }
+  }
+  // As dtr-coach run: both topics through the input order, released in stamp order.
+  if (topic == topics::kCoupleState.name) {
+    if (!tools::deserialize_payload(data, size, couple_in_)) {
+      ++undecodable_;
+      return;
+    }
+    while (!order_.push(couple_in_, now)) handle_next(true, out);
+    while (handle_next(false, out)) {
+    }
+    return;
+  }
+  if (topic == topics::kFigureEvent.name) {
+    if (!tools::deserialize_payload(data, size, event_in_)) {
+      ++undecodable_;
+      return;
+    }
+    while (!order_.push(event_in_, now)) handle_next(true, out);
+    return;
+  }
+  if (topic == topics::kHealth.name && tools::deserialize_payload(data, size, health_) &&
+      health_.component_name() == "coach") {
+    for (const msg::Counter& c : health_.counters()) {
+      if (c.name() == "couple_states_missed") missed_recorded_ = static_cast<std::uint64_t>(c.value());
+      if (c.name() == "events_late") late_recorded_ = static_cast<std::uint64_t>(c.value());
+    }
+  }
+}
+
+// The recording ends: the live coach handled the events still held when its couple states
+// stopped (a timeout) or when it stopped.
+void CoachRegressionCore::finish(std::vector<CoreOutput>& out) {
+  while (handle_next(true, out)) {
+  }
+}
+
+bool CoachRegressionCore::handle_next(bool flush, std::vector<CoreOutput>& out) {
+  switch (order_.next(couple_, event_, flush)) {
+    case coach::CoachInputOrder::Kind::couple_state:
+      if (const char* why = node_->on_couple_state(couple_)) {
+        ++rejections_;
+        last_rejection_ = why;
+      }
+      return true;
+    case coach::CoachInputOrder::Kind::figure_event:
+      handle_event(out);
+      return true;
+    case coach::CoachInputOrder::Kind::none:
+      break;
+  }
+  return false;
+}
+
+void CoachRegressionCore::handle_event(std::vector<CoreOutput>& out) {
   auto emit = [&](const char* t, const auto& sample) {
     CoreOutput o;
     o.topic = t;
     if (tools::serialize_payload(sample, o.payload)) out.push_back(std::move(o));
   };
-  if (topic == topics::kCoupleState.name) {
-    if (!tools::deserialize_payload(data, size, couple_)) {
-      ++undecodable_;
-      return;
-    }
-    if (const char* why = node_->on_couple_state(couple_)) {
-      ++rejections_;
-      last_rejection_ = why;
-    }
-    return;
+  const coach::NodeEventResult r = node_->on_figure_event(event_, gains_, feedback_);
+  if (r.rejected) {
+    ++rejections_;
+    last_rejection_ = r.rejected;
   }
-  if (topic == topics::kFigureEvent.name) {
-    if (!tools::deserialize_payload(data, size, event_)) {
-      ++undecodable_;
-      return;
-    }
-    const coach::NodeEventResult r = node_->on_figure_event(event_, gains_, feedback_);
-    if (r.rejected) {
-      ++rejections_;
-      last_rejection_ = r.rejected;
-    }
-    // The node's writers stamp the participant name as source (dtr::Writer).
-    gains_.header().source("dtr-coach");
-    feedback_.header().source("dtr-coach");
-    if (r.scored) {
-      emit(topics::kGains.name, gains_);  // the node writes gains first, then feedback
-      emit(topics::kFeedback.name, feedback_);
-    }
-    if (r.session_end) emit(topics::kFeedback.name, feedback_);
+  // The node's writers stamp the participant name as source (dtr::Writer).
+  gains_.header().source("dtr-coach");
+  feedback_.header().source("dtr-coach");
+  if (r.scored) {
+    emit(topics::kGains.name, gains_);  // the node writes gains first, then feedback
+    emit(topics::kFeedback.name, feedback_);
   }
+  if (r.session_end) emit(topics::kFeedback.name, feedback_);
 }
 
 bool CoachRegressionCore::startup_output(const std::string& topic, const tools::Value& recorded) const {
@@ -89,6 +132,16 @@ std::string CoachRegressionCore::notes() const {
   }
   if (undecodable_ > 0) {
     s += (s.empty() ? "" : "; ") + std::to_string(undecodable_) + " input(s) did not decode";
+  }
+  if (missed_recorded_ > 0) {
+    s += (s.empty() ? "" : "; ") + std::string("the live coach lost ") + std::to_string(missed_recorded_) +
+         " couple state(s) that the recorder may have (health couple_states_missed): a figure scored from them "
+         "differs in the replay";
+  }
+  if (late_recorded_ > 0) {
+    s += (s.empty() ? "" : "; ") + std::string("the live coach got ") + std::to_string(late_recorded_) +
+         " figure event(s) after couple states stamped later (health events_late): scored from other states "
+         "than the stamps say";
   }
   return s;
 }

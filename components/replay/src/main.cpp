@@ -211,52 +211,17 @@ int regression(const Options& o, const ReplayConfig& cfg) {
   }
   if (!coach_cfg && !adm_setup) throw std::runtime_error("no core to run (--cores or regression.cores)");
   const std::int64_t t0 = monotonic_ns();
-  // The admittance controller applies a gains or stop sample at the step it arrives, which
-  // the recording does not say: when a difference follows such a delivery, the run is
-  // repeated with that delivery moved by one or two steps (kept when the difference moves later).
-  std::map<std::uint64_t, int> shifts;
-  RegressionResult r;
-  RegressionResult best;
-  bool have_best = false;
-  long long suspect = -1;
-  std::size_t next_try = 0;
-  const int kTries[] = {-1, 1, -2, 2};
-  std::map<std::uint64_t, int> best_shifts;
-  for (int attempt = 0; attempt < cfg.regression.admittance_retries + 1; ++attempt) {
-    std::vector<std::unique_ptr<RegressionCore>> cores;
-    AdmittanceRegressionCore* adm = nullptr;
-    for (const auto& n : names) {
-      if (n == "coach") cores.push_back(std::make_unique<CoachRegressionCore>(*coach_cfg, cfg.regression.student));
-      if (n == "admittance") {
-        auto c = std::make_unique<AdmittanceRegressionCore>(*adm_setup, cfg.regression.admittance_lookahead_s, shifts);
-        adm = c.get();
-        cores.push_back(std::move(c));
-      }
+  std::vector<std::unique_ptr<RegressionCore>> cores;
+  for (const auto& n : names) {
+    if (n == "coach") cores.push_back(std::make_unique<CoachRegressionCore>(*coach_cfg, cfg.regression.student));
+    if (n == "admittance") {
+      cores.push_back(std::make_unique<AdmittanceRegressionCore>(*adm_setup, cfg.regression.admittance_lookahead_s));
     }
-    mcap::McapReader rd;
-    rd.open(o.file);
-    RegressionRunner runner(std::move(cores), cfg.regression.ignore_fields);
-    r = runner.run(rd);
-    if (attempt > 0) {
-      spdlog::info("regression attempt {}: gains delivery shifts {}: {}", attempt + 1, shifts.size(),
-                   r.identical ? "identical" : std::to_string(r.compared) + " output(s) identical before a difference");
-    }
-    if (r.identical) break;
-    if (!have_best || r.compared > best.compared) {
-      // Progress: keep these shifts; look for the next suspect.
-      best = r;
-      best_shifts = shifts;
-      have_best = true;
-      suspect = adm ? adm->shift_suspect() : -1;
-      spdlog::info("regression: difference after {} output(s); suspect input {}", r.compared, suspect);
-      next_try = 0;
-      if (suspect < 0 || shifts.count(static_cast<std::uint64_t>(suspect))) break;
-    }
-    if (next_try >= sizeof kTries / sizeof kTries[0]) break;
-    shifts = best_shifts;
-    shifts[static_cast<std::uint64_t>(suspect)] = kTries[next_try++];
   }
-  if (!r.identical && have_best) r = best;
+  mcap::McapReader rd;
+  rd.open(o.file);
+  RegressionRunner runner(std::move(cores), cfg.regression.ignore_fields);
+  const RegressionResult r = runner.run(rd);
   const double took = static_cast<double>(monotonic_ns() - t0) * 1e-9;
   if (!r.file_problem.empty()) {
     std::fprintf(stderr, "dtr-replay: warning: %s\n  compared the outputs up to the last good record.\n",

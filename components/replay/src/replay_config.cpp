@@ -18,7 +18,6 @@ ReplayConfig ReplayConfig::from_node(const ConfigNode& root) {
   c.regression.admittance_config = r.get<std::string>("admittance_config");
   c.regression.admittance_lesson = r.get<std::string>("admittance_lesson");
   c.regression.admittance_lookahead_s = r.get<double>("admittance_lookahead_s");
-  c.regression.admittance_retries = r.get<int>("admittance_retries");
   root.finish();
   c.validate(root.source());
   return c;
@@ -41,7 +40,6 @@ void ReplayConfig::validate(const std::string& source) const {
   v.require(!regression.student.empty() && regression.student.size() <= 63, "regression.student",
             regression.student, "1 to 63 characters");
   v.in_range("regression.admittance_lookahead_s", regression.admittance_lookahead_s, 0, 10);
-  v.in_range("regression.admittance_retries", regression.admittance_retries, 0, 1000);
 }
 
 }  // namespace dtr::replay

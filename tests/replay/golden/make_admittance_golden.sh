@@ -16,7 +16,9 @@ trap 'rm -rf "$tmp"' EXIT
 "$build/bin/dtr-launch" lesson --figures 1 --out "$tmp/run" --students-dir "$tmp/students" \
   --port-offset 100 --domain $((30 + $$ % 150))
 "$build/tests/dtr_test_mcap_cut" "$tmp/run/lesson.mcap" "$out" \
-  --topics 'dtr/ft/wrench,dtr/joints/*,dtr/legs,dtr/coach/*,dtr/safety/stop,dtr/couple/state,dtr/lesson/figure' \
+  --topics 'dtr/ft/wrench,dtr/joints/*,dtr/legs,dtr/coach/*,dtr/safety/stop,dtr/couple/state,dtr/lesson/figure,dtr/health' \
   --end-offset 12.6 --attach "$tmp/run/lesson.yaml"
+# A run whose controller took an input after its due step (health inputs_late, printed in
+# the notes) does not replay exactly: record it again.
 "$build/bin/dtr-replay" "$out" --regression
 echo "golden: $out"

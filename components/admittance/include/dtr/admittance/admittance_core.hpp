@@ -81,6 +81,9 @@ class AdmittanceCore {
   bool check_inputs(const CoreInputs& in, msg::StopReason& reason,
                     std::array<char, 128>& detail) noexcept;
   void decide_gains(const GainsInput& g, CoreOutputs& out) noexcept;
+  // Md = diag of Mr at q1..q4 (the wheels at angle 0: turning a wheel about its axle does not
+  // change the inertia), recomputed only when q1..q4 change.
+  void update_inertia() noexcept;
 
   AdmittanceConfig cfg_;
   std::unique_ptr<RobotModel> model_;
@@ -107,6 +110,8 @@ class AdmittanceCore {
   std::int64_t t_prev_ = 0;
   JointPositions q_{};
   Axes md_{};
+  JointPositions md_q_{};     // q1..q4 of md_
+  bool md_valid_ = false;
   Axes fi_{};
   Axes x_dot_{};
   Axes prev_cmd_{};

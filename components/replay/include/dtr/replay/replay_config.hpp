@@ -22,7 +22,6 @@ struct ReplayConfig {
     std::string admittance_config;           // "" = config/admittance.yaml
     std::string admittance_lesson;           // "" = the recording's lesson.yaml attachment, else the configuration's lesson
     double admittance_lookahead_s = 0.05;    // how long after a command its wrench may be recorded (log time)
-    int admittance_retries = 40;             // re-runs that move a gains delivery (see main.cpp)
   } regression;
 
   static ReplayConfig load_file(const std::string& path);
