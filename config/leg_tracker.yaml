@@ -103,3 +103,16 @@ tracker:
     mean_stance_s: 0.5        # s, mean time a foot stands (model switching)
     mean_swing_s: 0.3         # s, mean time a foot swings
     warmup_updates: 8         # detections in the odometry frame before its estimate is published
+
+  # Fixed-lag smoother: dtr/legs carries the estimate of the step nearest to lag_s before the
+  # newest scan, stamped with that step's time (its positions, velocities, states and
+  # confidences), the positions and velocities smoothed with the detections up to the newest
+  # scan (Rauch-Tung-Striebel over the filters' last steps). Consumers see the legs lag_s
+  # later; dtr-admittance applies a leg track input_delay.legs_s (0.1 s) after its stamp, so
+  # the track must reach it within 0.1 s - lag_s of its stamp. 0: the filters' output at the
+  # newest scan.
+  smoother:
+    lag_s: 0.05               # s, 0..0.1 (0.05: 2 scans at 40 Hz)
+    frame: both               # base: the base-frame constant-acceleration filter's chain (needs no
+                              #   odometry); odometry: the odometry-frame stance / swing IMM's (the
+                              #   base one without odometry); both: the mean of the two

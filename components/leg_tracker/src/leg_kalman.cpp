@@ -116,7 +116,11 @@ void LegImm::reset(const State& x, const Matrix3& P, double swing_probability) n
   for (int a = 0; a < 2; ++a) {
     P_[kSwing][a] = P;
     P_[kStance][a] = P;
+    Pm_[kSwing][a] = P_[kSwing][a];
+    Pm_[kStance][a] = P_[kStance][a];
   }
+  xm_[kSwing] = x_[kSwing];
+  xm_[kStance] = x_[kStance];
 }
 
 void LegImm::predict(double dt, const LegImmParams& p, double decay) noexcept {
@@ -126,8 +130,8 @@ void LegImm::predict(double dt, const LegImmParams& p, double decay) noexcept {
   const double p_ws = 1.0 - std::exp(-dt / p.mean_swing_s);   // swing -> stance
   const double pi[2][2] = {{1.0 - p_ss, p_ss}, {p_ws, 1.0 - p_ws}};  // [from][to]
   double c[2];
-  State xm[2];
-  Matrix3 Pm[2][2];
+  State* xm = xm_;
+  Matrix3 (*Pm)[2] = Pm_;
   for (int j = 0; j < 2; ++j) {
     c[j] = pi[0][j] * mu_[0] + pi[1][j] * mu_[1];
     const double w0 = c[j] > 1e-300 ? pi[0][j] * mu_[0] / c[j] : 0.5;

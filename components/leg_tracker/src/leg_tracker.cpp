@@ -13,6 +13,10 @@ namespace {
 
 constexpr double kNs = 1e-9;
 constexpr double kInitialAccelerationSigma = 10.0;  // m/s^2: a swing's peak
+// Fixed-lag smoother: nodes per chain (a node per scan and step: ~3 per 25 ms step, so
+// 96 cover 0.8 s, far beyond the 0.1 s lag allowed) and steps kept (32: 0.8 s at 40 Hz).
+constexpr std::size_t kChainCapacity = 96;
+constexpr std::size_t kStepCapacity = 32;
 
 const char* side_name(int s) noexcept { return s == 0 ? "left" : "right"; }
 
@@ -62,6 +66,14 @@ LegTracker::LegTracker(const LegTrackerConfig& config, std::vector<MountPose> mo
   imm_.mean_stance_s = config.odometry.mean_stance_s;
   imm_.mean_swing_s = config.odometry.mean_swing_s;
   points_.resize(mounts.size() * max_points_per_scan);
+  lag_ns_ = static_cast<std::int64_t>(std::llround(config.smoother.lag_s * 1e9));
+  if (lag_ns_ > 0) {
+    for (int s = 0; s < 2; ++s) {
+      ca_chain_[s] = SmootherChain(kChainCapacity);
+      if (config.smoother.frame != SmootherFrame::kBase) world_chain_[s] = SmootherChain(kChainCapacity);
+    }
+    steps_.resize(kStepCapacity);
+  }
   reset();
 }
 
@@ -77,6 +89,12 @@ void LegTracker::reset() noexcept {
   base_x_ = base_y_ = base_yaw_ = 0.0;
   base_time_ns_ = 0;
   twist_ = BaseTwist{};
+  for (int s = 0; s < 2; ++s) {
+    ca_chain_[s].clear();
+    world_chain_[s].clear();
+  }
+  steps_head_ = steps_size_ = 0;
+  pub_ = LegTrackerOutput{};
 }
 
 OdometryStatus LegTracker::check_odometry(std::int64_t time_ns, const BaseTwist* o) const noexcept {
@@ -144,9 +162,208 @@ void LegTracker::update_world(Track& t, const Eigen::Vector2d& z, double sigma) 
     t.world.reset(x, P, 0.5);
     t.world_ok = true;
     t.world_updates = 0;
+    chain_world_start(&t == &tracks_[0] ? 0 : 1);
   }
   t.world.update(to_world(z), sigma);
   ++t.world_updates;
+  chain_world_update(&t == &tracks_[0] ? 0 : 1);
+}
+
+void LegTracker::chain_ca_start(int side) noexcept {
+  if (lag_ns_ <= 0 || !(config_.tracking.velocity_jerk_sigma > 0.0)) return;
+  SmootherChain& c = ca_chain_[side];
+  c.clear();
+  ChainNode& n = c.push();
+  n.t_ns = filter_time_ns_;
+  const LegKalmanCA& ca = tracks_[side].ca;
+  ChainModel& m = n.m[LegImm::kSwing];
+  m.from = m.prior = m.post = ca.state();
+  for (int a = 0; a < 2; ++a) m.Pfrom[a] = m.Pprior[a] = m.Ppost[a] = ca.covariance();
+}
+
+void LegTracker::chain_ca_predict(int side, double dt, double decay) noexcept {
+  SmootherChain& c = ca_chain_[side];
+  if (lag_ns_ <= 0 || c.size() == 0) return;
+  const ChainNode& b = c.newest();
+  ChainNode& n = c.push();
+  n.t_ns = filter_time_ns_;
+  n.dt = dt;
+  n.decay = decay;
+  n.updates = b.updates;
+  const LegKalmanCA& ca = tracks_[side].ca;
+  ChainModel& m = n.m[LegImm::kSwing];
+  m.from = b.m[LegImm::kSwing].post;
+  m.prior = m.post = ca.state();
+  for (int a = 0; a < 2; ++a) {
+    m.Pfrom[a] = b.m[LegImm::kSwing].Ppost[a];
+    m.Pprior[a] = m.Ppost[a] = ca.covariance();
+  }
+}
+
+void LegTracker::chain_ca_update(int side) noexcept {
+  SmootherChain& c = ca_chain_[side];
+  if (lag_ns_ <= 0 || c.size() == 0) return;
+  ChainNode& n = c.newest();
+  const LegKalmanCA& ca = tracks_[side].ca;
+  ChainModel& m = n.m[LegImm::kSwing];
+  m.post = ca.state();
+  for (int a = 0; a < 2; ++a) m.Ppost[a] = ca.covariance();
+  ++n.updates;
+}
+
+namespace {
+
+void world_node(ChainNode& n, const LegImm& w, bool post_only) noexcept {
+  for (int k = 0; k < 2; ++k) {
+    ChainModel& m = n.m[k];
+    m.post = w.model_state(k);
+    for (int a = 0; a < 2; ++a) m.Ppost[a] = w.model_covariance(k, a);
+    if (post_only) continue;
+    m.prior = m.post;
+    m.from = w.mixed_state(k);
+    for (int a = 0; a < 2; ++a) {
+      m.Pprior[a] = m.Ppost[a];
+      m.Pfrom[a] = w.mixed_covariance(k, a);
+    }
+  }
+  n.mu[0] = w.probability(0);
+  n.mu[1] = w.probability(1);
+}
+
+}  // namespace
+
+void LegTracker::chain_world_start(int side) noexcept {
+  if (lag_ns_ <= 0 || config_.smoother.frame == SmootherFrame::kBase) return;
+  SmootherChain& c = world_chain_[side];
+  c.clear();
+  ChainNode& n = c.push();
+  n.t_ns = filter_time_ns_;
+  world_node(n, tracks_[side].world, false);
+  for (int k = 0; k < 2; ++k) {  // the first node: nothing before it
+    n.m[k].from = n.m[k].post;
+    for (int a = 0; a < 2; ++a) n.m[k].Pfrom[a] = n.m[k].Ppost[a];
+  }
+  n.base_x = base_x_;
+  n.base_y = base_y_;
+  n.base_yaw = base_yaw_;
+  n.vx = twist_.vx;
+  n.vy = twist_.vy;
+  n.wz = twist_.wz;
+}
+
+void LegTracker::chain_world_predict(int side, double dt, double decay) noexcept {
+  SmootherChain& c = world_chain_[side];
+  if (lag_ns_ <= 0 || c.size() == 0) return;
+  const int updates = c.newest().updates;
+  ChainNode& n = c.push();
+  n.t_ns = filter_time_ns_;
+  n.dt = dt;
+  n.decay = decay;
+  n.updates = updates;
+  world_node(n, tracks_[side].world, false);
+  n.base_x = base_x_;
+  n.base_y = base_y_;
+  n.base_yaw = base_yaw_;
+  n.vx = twist_.vx;
+  n.vy = twist_.vy;
+  n.wz = twist_.wz;
+}
+
+void LegTracker::chain_world_update(int side) noexcept {
+  SmootherChain& c = world_chain_[side];
+  if (lag_ns_ <= 0 || c.size() == 0) return;
+  ChainNode& n = c.newest();
+  world_node(n, tracks_[side].world, true);
+  n.updates = tracks_[side].world_updates;
+}
+
+void LegTracker::smooth_leg(int side, LegEstimate& e) const noexcept {
+  if (!e.active()) return;
+  const std::int64_t T = pub_.stamp_ns;
+  const SmootherFrame frame = config_.smoother.frame;
+  LegImm::State xs[2];
+  double mus[2];
+  // The odometry-frame IMM chains (frame odometry or both, the odometry used at T).
+  bool world = false;
+  Eigen::Vector2d pw_b, vw_b;
+  if (frame != SmootherFrame::kBase && pub_.odometry == OdometryStatus::kUsed) {
+    const SmootherChain& c = world_chain_[side];
+    const long i = c.size() > 0 ? c.find(T) : -1;
+    if (i >= 0 && c.at(static_cast<std::size_t>(i)).updates >= config_.odometry.warmup_updates) {
+      const ChainNode& n = c.at(static_cast<std::size_t>(i));
+      c.smooth(static_cast<std::size_t>(i), true, imm_, xs, mus);
+      const Eigen::Vector2d pw = (mus[0] * xs[0].row(0) + mus[1] * xs[1].row(0)).transpose();
+      const Eigen::Vector2d vw = (mus[0] * xs[0].row(1) + mus[1] * xs[1].row(1)).transpose();
+      // Back into the base frame at T: r_b = R^T (p_w - b), v_b = R^T v_w - v_base - w x r_b.
+      const Eigen::Rotation2Dd Rt(-n.base_yaw);
+      pw_b = Rt * (pw - Eigen::Vector2d(n.base_x, n.base_y));
+      vw_b = Rt * vw - Eigen::Vector2d(n.vx - n.wz * pw_b.y(), n.vy + n.wz * pw_b.x());
+      world = true;
+    }
+  }
+  // The base-frame CA chain (not with velocity_jerk_sigma 0: the CV filter's is published).
+  bool base = false;
+  Eigen::Vector2d pb, vb;
+  if (frame != SmootherFrame::kOdometry || !world) {
+    const SmootherChain& c = ca_chain_[side];
+    const long i = c.size() > 0 ? c.find(T) : -1;
+    if (i >= 0 && config_.tracking.velocity_jerk_sigma > 0.0) {
+      c.smooth(static_cast<std::size_t>(i), false, imm_, xs, mus);
+      pb = xs[LegImm::kSwing].row(0).transpose();
+      vb = xs[LegImm::kSwing].row(1).transpose();
+      base = true;
+    }
+  }
+  if (world && base) {  // frame both
+    e.position = 0.5 * (pw_b + pb);
+    e.velocity = 0.5 * (vw_b + vb);
+  } else if (world) {
+    e.position = pw_b;
+    e.velocity = vw_b;
+  } else if (base) {
+    e.position = pb;
+    e.velocity = vb;
+  }
+  // Neither (the track started after T): the step's output as it was.
+}
+
+void LegTracker::publish() noexcept {
+  if (lag_ns_ <= 0) {
+    pub_ = out_;
+    return;
+  }
+  const std::size_t cap = steps_.size();
+  if (steps_size_ == cap) {
+    steps_head_ = (steps_head_ + 1) % cap;
+  } else {
+    ++steps_size_;
+  }
+  steps_[(steps_head_ + steps_size_ - 1) % cap] = out_;
+  // The step nearest to lag before the newest (ties: the older one).
+  const std::int64_t target = out_.stamp_ns - lag_ns_;
+  std::size_t best = steps_size_ - 1;
+  std::int64_t best_d = -1;
+  for (std::size_t i = 0; i < steps_size_; ++i) {
+    const std::int64_t st = steps_[(steps_head_ + i) % cap].stamp_ns;
+    const std::int64_t d = st > target ? st - target : target - st;
+    if (best_d < 0 || d < best_d) {
+      best_d = d;
+      best = i;
+    }
+  }
+  pub_ = steps_[(steps_head_ + best) % cap];
+  // The processing counters are this step's (the node sums them per step).
+  pub_.scans_used = out_.scans_used;
+  pub_.scans_stale = out_.scans_stale;
+  pub_.points = out_.points;
+  pub_.segments = out_.segments;
+  pub_.candidates = out_.candidates;
+  smooth_leg(0, pub_.left);
+  smooth_leg(1, pub_.right);
+  if (pub_.left.active() && pub_.right.active()) {
+    pub_.partner_position = 0.5 * (pub_.left.position + pub_.right.position);
+    pub_.partner_velocity = 0.5 * (pub_.left.velocity + pub_.right.velocity);
+  }
 }
 
 void LegTracker::set_reason(char* buf, const char* fmt, ...) noexcept {
@@ -207,7 +424,8 @@ void LegTracker::predict_to(std::int64_t time_ns) noexcept {
   if (odom_ok_) advance_base(time_ns);
   const double dt = std::min(static_cast<double>(time_ns - filter_time_ns_) * kNs, k.max_dt_s);
   filter_time_ns_ = time_ns;
-  for (Track& t : tracks_) {
+  for (int side = 0; side < 2; ++side) {
+    Track& t = tracks_[side];
     if (t.state == LegState::kLost) continue;
     const double decay = t.hidden_last_step && k.occluded_velocity_decay_s > 0.0
                              ? std::exp(-dt / k.occluded_velocity_decay_s)
@@ -221,8 +439,14 @@ void LegTracker::predict_to(std::int64_t time_ns) noexcept {
       accel += (k.acceleration_sigma_max - k.acceleration_sigma) * m;
     }
     t.kf.predict(dt, accel, decay);
-    if (k.velocity_jerk_sigma > 0.0) t.ca.predict(dt, k.velocity_jerk_sigma, decay);
-    if (odom_ok_ && t.world_ok) t.world.predict(dt, imm_, decay);
+    if (k.velocity_jerk_sigma > 0.0) {
+      t.ca.predict(dt, k.velocity_jerk_sigma, decay);
+      chain_ca_predict(side, dt, decay);
+    }
+    if (odom_ok_ && t.world_ok) {
+      t.world.predict(dt, imm_, decay);
+      chain_world_predict(side, dt, decay);
+    }
   }
 }
 
@@ -360,6 +584,7 @@ void LegTracker::start_track(Side side, const LegCandidate& c, std::int64_t time
   t.world_ok = false;
   t.world_updates = 0;
   ++out_.acquisitions;
+  chain_ca_start(side);
 }
 
 void LegTracker::acquire(std::int64_t time_ns) noexcept {
@@ -486,7 +711,10 @@ const LegTrackerOutput& LegTracker::step(std::int64_t time_ns, const ScanInput* 
       const double nis = tr.kf.mahalanobis2(c.centre, c.sigma);
       tr.nis += k.maneuver_gain * (std::min(nis, 100.0) - tr.nis);
       tr.kf.update(c.centre, c.sigma);
-      if (k.velocity_jerk_sigma > 0.0) tr.ca.update(c.centre, c.sigma);
+      if (k.velocity_jerk_sigma > 0.0) {
+        tr.ca.update(c.centre, c.sigma);
+        chain_ca_update(side);
+      }
       update_world(tr, c.centre, c.sigma);
       used_[static_cast<std::size_t>(match_[side])] = true;
       seen_[side] = detected_[side] = true;
@@ -507,7 +735,10 @@ const LegTrackerOutput& LegTracker::step(std::int64_t time_ns, const ScanInput* 
       if (t.kf.mahalanobis2(c.centre, sigma) <= k.gate_chi2 &&
           (c.centre - t.kf.position()).norm() <= k.gate_distance) {
         t.kf.update(c.centre, sigma);
-        if (k.velocity_jerk_sigma > 0.0) t.ca.update(c.centre, sigma);
+        if (k.velocity_jerk_sigma > 0.0) {
+          t.ca.update(c.centre, sigma);
+          chain_ca_update(side);
+        }
         update_world(t, c.centre, sigma);
         seen_[side] = true;
       }
@@ -565,7 +796,8 @@ const LegTrackerOutput& LegTracker::step(std::int64_t time_ns, const ScanInput* 
   }
   acquire(time_ns);
   fill_output(time_ns);
-  return out_;
+  publish();
+  return pub_;
 }
 
 void LegTracker::fill_output(std::int64_t time_ns) noexcept {

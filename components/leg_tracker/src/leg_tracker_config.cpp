@@ -86,6 +86,15 @@ LegTrackerConfig parse_leg_tracker_config(const ConfigNode& node) {
   od.mean_stance_s = o.get<double>("mean_stance_s");
   od.mean_swing_s = o.get<double>("mean_swing_s");
   od.warmup_updates = o.get<int>("warmup_updates");
+  const ConfigNode sm = node.child("smoother");
+  c.smoother.lag_s = sm.get<double>("lag_s");
+  const std::string frame = sm.get<std::string>("frame");
+  if (frame != "base" && frame != "odometry" && frame != "both") {
+    ConfigValidator(node.source()).require(false, node.path("smoother.frame"), frame, "base, odometry, both");
+  }
+  c.smoother.frame = frame == "odometry" ? SmootherFrame::kOdometry
+                     : frame == "both"   ? SmootherFrame::kBoth
+                                         : SmootherFrame::kBase;
   return c;
 }
 
@@ -159,6 +168,7 @@ void validate(const LegTrackerConfig& c, const std::string& source) {
   v.in_range("tracker.odometry.mean_stance_s", o.mean_stance_s, 0.01, 100.0);
   v.in_range("tracker.odometry.mean_swing_s", o.mean_swing_s, 0.01, 100.0);
   v.in_range("tracker.odometry.warmup_updates", o.warmup_updates, 0, 1000);
+  v.in_range("tracker.smoother.lag_s", c.smoother.lag_s, 0.0, 0.1);
 }
 
 }  // namespace dtr::leg_tracker

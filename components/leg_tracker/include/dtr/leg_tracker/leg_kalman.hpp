@@ -51,6 +51,8 @@ class LegKalmanCA {
   Eigen::Vector2d acceleration() const noexcept { return x_.row(2).transpose(); }
   // Per-axis covariance of [p, v, a].
   const Matrix3& covariance() const noexcept { return P_; }
+  // Rows p, v, a; columns x, y.
+  const Eigen::Matrix<double, 3, 2>& state() const noexcept { return x_; }
 
  private:
   Eigen::Matrix<double, 3, 2> x_ = Eigen::Matrix<double, 3, 2>::Zero();  // rows p, v, a; columns x, y
@@ -90,11 +92,18 @@ class LegImm {
   Eigen::Vector2d position() const noexcept;
   Eigen::Vector2d velocity() const noexcept;
   double swing_probability() const noexcept { return mu_[kSwing]; }
+  double probability(int m) const noexcept { return mu_[m]; }
   const State& model_state(int m) const noexcept { return x_[m]; }
+  const Matrix3& model_covariance(int m, int axis) const noexcept { return P_[m][axis]; }
+  // The mixed state each model was last predicted from (for the fixed-lag smoother).
+  const State& mixed_state(int m) const noexcept { return xm_[m]; }
+  const Matrix3& mixed_covariance(int m, int axis) const noexcept { return Pm_[m][axis]; }
 
  private:
   State x_[2];
   Matrix3 P_[2][2];  // [model][axis]
+  State xm_[2];
+  Matrix3 Pm_[2][2];
   double mu_[2] = {0.5, 0.5};
 };
 

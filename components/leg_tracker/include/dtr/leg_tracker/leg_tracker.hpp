@@ -30,6 +30,14 @@
 // velocity come from it, back in the base frame; without it the base-frame filters publish.
 // Left and right keep their identities through crossings because association uses each
 // track's predicted position and covariance, never the current left-right order.
+// Fixed-lag smoother (smoother.lag_s > 0): the published output is the one of the step
+// nearest to lag_s before the newest (its stamp, states, confidences, covariances, reason,
+// odometry status, track_losses / acquisitions; scans_used .. candidates are the newest
+// step's), with the positions and velocities (and the partner's centre and velocity)
+// replaced by their Rauch-Tung-Striebel smoothed values at that step's time given every
+// detection up to the newest scan (the CA chain in the base frame, or each LegImm model's
+// chain in the odometry frame with Kim's smoothed model probabilities). filtered_output() is
+// the newest step's output as with lag 0.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -37,6 +45,7 @@
 
 #include "dtr/leg_tracker/leg_detector.hpp"
 #include "dtr/leg_tracker/leg_kalman.hpp"
+#include "dtr/leg_tracker/leg_smoother.hpp"
 #include "dtr/leg_tracker/leg_tracker_config.hpp"
 #include "dtr/leg_tracker/mount_pose.hpp"
 #include "dtr/leg_tracker/scan_input.hpp"
@@ -131,7 +140,10 @@ class LegTracker {
   const LegTrackerOutput& step(std::int64_t time_ns, const ScanInput* scans, std::size_t count,
                                const BaseTwist* odometry = nullptr) noexcept;
 
-  const LegTrackerOutput& output() const noexcept { return out_; }
+  // The published output (smoother.lag_s before the newest step; the newest with lag 0).
+  const LegTrackerOutput& output() const noexcept { return pub_; }
+  // The filters' output at the newest step (= output() with lag 0).
+  const LegTrackerOutput& filtered_output() const noexcept { return out_; }
   const LegTrackerConfig& config() const noexcept { return config_; }
   // Candidates of the last step (for tests and diagnostics).
   std::size_t candidate_count() const noexcept { return n_candidates_; }
@@ -172,6 +184,15 @@ class LegTracker {
   void update_world(Track& t, const Eigen::Vector2d& z, double sigma) noexcept;
   Eigen::Vector2d to_world(const Eigen::Vector2d& p) const noexcept;
   void set_reason(char* buf, const char* fmt, ...) noexcept __attribute__((format(printf, 3, 4)));
+  // Fixed-lag smoother: the chains recorded as the filters run, and the published output.
+  void chain_ca_start(int side) noexcept;
+  void chain_ca_predict(int side, double dt, double decay) noexcept;
+  void chain_ca_update(int side) noexcept;
+  void chain_world_start(int side) noexcept;
+  void chain_world_predict(int side, double dt, double decay) noexcept;
+  void chain_world_update(int side) noexcept;
+  void publish() noexcept;
+  void smooth_leg(int side, LegEstimate& e) const noexcept;
 
   LegTrackerConfig config_;
   Polygon area_;
@@ -200,6 +221,13 @@ class LegTracker {
   std::int64_t base_time_ns_ = 0;
   BaseTwist twist_;
   LegImmParams imm_;
+  // Fixed-lag smoother (lag_ns_ > 0): per leg the base-frame CA chain and the odometry-frame
+  // IMM chain; the last steps' outputs (a ring); the published output.
+  std::int64_t lag_ns_ = 0;
+  std::array<SmootherChain, 2> ca_chain_, world_chain_;
+  std::vector<LegTrackerOutput> steps_;
+  std::size_t steps_head_ = 0, steps_size_ = 0;
+  LegTrackerOutput pub_;
 };
 
 }  // namespace dtr::leg_tracker

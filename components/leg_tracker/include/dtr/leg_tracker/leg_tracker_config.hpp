@@ -2,6 +2,7 @@
 // Configuration of the tracker core (the `tracker` part of config/leg_tracker.yaml).
 // Every value is documented in config/leg_tracker.yaml and docs/leg_tracker.md.
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -83,12 +84,27 @@ struct OdometryConfig {
   int warmup_updates = 8;          // updates in the world frame before it is published
 };
 
+// Fixed-lag smoother: the published LegTracks are the estimate of the step nearest to lag_s
+// before the newest one, stamped with that step's time (positions, velocities, states and
+// confidences of that time), the positions and velocities smoothed (Rauch-Tung-Striebel)
+// with the detections up to the newest scan. 0: the filters' output at the newest scan.
+// frame: which chains are smoothed: base, the base-frame constant-acceleration filter's
+// (LegKalmanCA; needs no odometry); odometry, the odometry-frame stance / swing IMM's (with
+// odometry, else the base one's); both, the mean of the two (each alone when only one is
+// there).
+enum class SmootherFrame : std::uint8_t { kBase, kOdometry, kBoth };
+struct SmootherConfig {
+  double lag_s = 0.05;  // s (0..0.1)
+  SmootherFrame frame = SmootherFrame::kBoth;
+};
+
 struct LegTrackerConfig {
   std::vector<Eigen::Vector2d> dance_area;  // polygon, base frame
   SegmentationConfig segmentation;
   LegModelConfig legs;
   TrackingConfig tracking;
   OdometryConfig odometry;
+  SmootherConfig smoother;
 };
 
 // A configuration with the defaults above and the default dance area (tests, benchmarks).
