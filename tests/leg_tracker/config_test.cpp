@@ -81,6 +81,7 @@ TEST(LegTrackerConfig, TheStructDefaultsAreTheFilesValues) {
   SAME(odometry.enabled); SAME(odometry.max_age_s); SAME(odometry.stance_sigma);
   SAME(odometry.swing_jerk_sigma); SAME(odometry.mean_stance_s); SAME(odometry.mean_swing_s);
   SAME(odometry.warmup_updates);
+  SAME(smoother.lag_s); SAME(smoother.frame);
 #undef SAME
 }
 
@@ -114,6 +115,20 @@ TEST(LegTrackerConfig, ValuesOutOfRangeNameKeyValueAndRange) {
               HasSubstr("tracker.odometry.mean_swing_s"));
   EXPECT_THAT(error_of(replaced("    enabled: true\n", "")),
               HasSubstr("key 'tracker.odometry.enabled' is missing"));
+  const std::string l = error_of(replaced("    lag_s: 0.05 ", "    lag_s: 0.25 "));
+  EXPECT_THAT(l, HasSubstr("tracker.smoother.lag_s"));
+  EXPECT_THAT(l, HasSubstr("0.25"));
+  EXPECT_THAT(l, HasSubstr("0.1"));
+  EXPECT_THAT(error_of(replaced("    lag_s: 0.05 ", "    lag_s: -0.025 ")),
+              HasSubstr("tracker.smoother.lag_s"));
+  EXPECT_THAT(error_of(replaced("  smoother:\n", "  smoother:\n    lag: 1\n")),
+              HasSubstr("'tracker.smoother.lag' is unknown"));
+  EXPECT_THAT(error_of(replaced("  smoother:\n    lag_s:", "  smoother:\n    lags:")),
+              HasSubstr("tracker.smoother.lag"));
+  EXPECT_THAT(error_of(replaced("    frame: both ", "    frame: world ")),
+              HasSubstr("base, odometry, both"));
+  EXPECT_THAT(error_of(replaced("    frame: both ", "    frame: world ")),
+              HasSubstr("tracker.smoother.frame"));
 }
 
 TEST(LegTrackerConfig, LrfArguments) {

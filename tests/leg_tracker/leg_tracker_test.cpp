@@ -30,6 +30,12 @@ LegTrackerConfig config() {
 
 const Eigen::Vector2d kLeft(0.60, -0.08), kRight(0.60, 0.08);
 
+LegTrackerConfig with_lag(double lag_s) {
+  LegTrackerConfig c = config();
+  c.smoother.lag_s = lag_s;
+  return c;
+}
+
 TEST(LegTracker, AcquiresAStandingPartnerLeftLegOnTheRobotsRight) {
   SyntheticRig rig(noiseless());
   LegTracker tracker(config(), rig.mounts());
@@ -138,7 +144,9 @@ sim_lrf::Scene board_hiding_the_left_leg(const SyntheticRig& rig) {
 
 TEST(LegTracker, AHiddenLegIsPredictedWithGrowingCovarianceThenRecovered) {
   SyntheticRig rig(noiseless(), {"lrf_left_link"});
-  LegTracker tracker(config(), rig.mounts());
+  // The states at the scans' time (lag 0); with a lag they are the same, that many steps
+  // later (LegTracker.TheSmootherPublishesTheStepLagBeforeWithItsStampAndStates).
+  LegTracker tracker(with_lag(0.0), rig.mounts());
   // A board (too wide and straight for a leg) between the laser and the left leg for 10 scans.
   const sim_lrf::Scene board = board_hiding_the_left_leg(rig);
   const auto legs = [](double) { return legs_at(kLeft, kRight); };
@@ -316,9 +324,9 @@ TEST(LegTracker, IsDeterministic) {
   }
 }
 
-TEST(LegTracker, StepAllocatesNothing) {
+void expect_step_allocates_nothing(const LegTrackerConfig& cfg) {
   SyntheticRig rig(ust_noise());
-  LegTracker tracker(config(), rig.mounts());
+  LegTracker tracker(cfg, rig.mounts());
   const auto legs = [](double t) { return legs_at({0.6 + 0.1 * std::sin(3 * t), -0.08}, kRight); };
   for (std::size_t k = 0; k < 20; ++k) rig.step(tracker, k, legs);
   // Scans made beforehand; only step() is counted.
@@ -349,8 +357,14 @@ TEST(LegTracker, StepAllocatesNothing) {
     tracker.step(t, in.data(), in.size(), ++n < scans.size() / 2 ? &odom : nullptr);
   }
   tracker.step(tracker.output().stamp_ns + 500000000, nullptr, 0);  // losses and reasons too
+  tracker.step(tracker.output().stamp_ns + 500000000, nullptr, 0);
   EXPECT_EQ(counter.count(), 0u);
   EXPECT_EQ(tracker.output().status, TrackerStatus::kSearching);
+}
+
+TEST(LegTracker, StepAllocatesNothing) {
+  expect_step_allocates_nothing(with_lag(0.0));
+  expect_step_allocates_nothing(with_lag(0.1));  // the smoother's chains and steps pre-sized
 }
 
 // Odometry. The robot moves (sways sideways and turns) in front of a partner standing still:
@@ -383,14 +397,14 @@ struct MovingBase {
   static constexpr double kPiT = 3.14159265358979323846;
 };
 
-TEST(LegTracker, AStillFootSeenFromAMovingBaseHasNoWorldVelocity) {
+void expect_still_feet_still(double lag_s) {
   SyntheticRig rig(ust_noise(), {"lrf_left_link", "lrf_right_link"}, 5);
   SyntheticRig rig_fb(ust_noise(), {"lrf_left_link", "lrf_right_link"}, 5);
   rig.set_base(&MovingBase::pose);
   rig_fb.set_base(&MovingBase::pose);
   // The odometry 10 ms old, as the newest joint state at a step.
   rig.set_odometry([](std::int64_t t_ns) { return MovingBase::twist(t_ns * 1e-9 - 0.01); });
-  LegTracker tracker(config(), rig.mounts()), fallback(config(), rig.mounts());
+  LegTracker tracker(with_lag(lag_s), rig.mounts()), fallback(with_lag(lag_s), rig.mounts());
   const auto legs = [](double) { return legs_at(kLeft, kRight); };
   double e2 = 0.0, e2_fb = 0.0, world2 = 0.0, pos2 = 0.0;
   std::size_t n = 0;
@@ -422,13 +436,20 @@ TEST(LegTracker, AStillFootSeenFromAMovingBaseHasNoWorldVelocity) {
   }
   const double rmse = std::sqrt(e2 / n), rmse_fb = std::sqrt(e2_fb / n);
   const double world = std::sqrt(world2 / n), pos = std::sqrt(pos2 / n);
-  std::cout << "still feet from a moving base: velocity RMSE " << rmse * 100 << " cm/s with odometry, "
-            << rmse_fb * 100 << " cm/s without; world speed RMS " << world * 100
-            << " cm/s; position RMSE " << pos * 100 << " cm\n";
+  std::cout << "still feet from a moving base, lag " << lag_s << " s: velocity RMSE " << rmse * 100
+            << " cm/s with odometry, " << rmse_fb * 100 << " cm/s without; world speed RMS "
+            << world * 100 << " cm/s; position RMSE " << pos * 100 << " cm\n";
   EXPECT_LT(world, 0.015);   // still in the world: ~0 (the odometry's 10 ms lag and the noise)
   EXPECT_LT(rmse, 0.015);    // the base-frame velocity (rotation terms included) right
-  EXPECT_LT(rmse, 0.5 * rmse_fb);
+  // Filtered: the base-frame fallback 6.6 cm/s; smoothed (frame both): the base chain alone
+  // 2.2 cm/s, with the odometry frame's 1.2.
+  EXPECT_LT(rmse, (lag_s > 0.0 ? 0.75 : 0.5) * rmse_fb);
   EXPECT_LT(pos, 0.005);
+}
+
+TEST(LegTracker, AStillFootSeenFromAMovingBaseHasNoWorldVelocity) {
+  expect_still_feet_still(0.0);
+  expect_still_feet_still(config().smoother.lag_s);
 }
 
 TEST(LegTracker, WithoutValidOdometryTheBaseFrameFiltersPublish) {
@@ -492,6 +513,111 @@ TEST(LegTracker, WithoutValidOdometryTheBaseFrameFiltersPublish) {
   EXPECT_TRUE(gap_seen);
   EXPECT_LT(std::sqrt(e2 / n), 0.015);
   EXPECT_STREQ(odometry_status_name(OdometryStatus::kStale), "stale");
+}
+
+// Fixed-lag smoother (smoother.lag_s).
+
+void expect_same_output(const LegTrackerOutput& a, const LegTrackerOutput& b, std::size_t k) {
+  ASSERT_EQ(a.stamp_ns, b.stamp_ns) << "step " << k;
+  const LegEstimate* ea[2] = {&a.left, &a.right};
+  const LegEstimate* eb[2] = {&b.left, &b.right};
+  for (int s = 0; s < 2; ++s) {
+    ASSERT_EQ(ea[s]->position, eb[s]->position) << "step " << k;
+    ASSERT_EQ(ea[s]->velocity, eb[s]->velocity) << "step " << k;
+    ASSERT_EQ(ea[s]->covariance, eb[s]->covariance) << "step " << k;
+    ASSERT_EQ(ea[s]->confidence, eb[s]->confidence) << "step " << k;
+    ASSERT_EQ(ea[s]->unseen_s, eb[s]->unseen_s) << "step " << k;
+    ASSERT_EQ(ea[s]->state, eb[s]->state) << "step " << k;
+  }
+  ASSERT_EQ(a.partner_position, b.partner_position) << "step " << k;
+  ASSERT_EQ(a.partner_velocity, b.partner_velocity) << "step " << k;
+  ASSERT_EQ(a.confidence, b.confidence) << "step " << k;
+  ASSERT_EQ(a.status, b.status) << "step " << k;
+  ASSERT_EQ(a.odometry, b.odometry) << "step " << k;
+  ASSERT_STREQ(a.reason, b.reason) << "step " << k;
+  ASSERT_EQ(a.track_losses, b.track_losses) << "step " << k;
+  ASSERT_EQ(a.acquisitions, b.acquisitions) << "step " << k;
+}
+
+// Legs swinging at 1 Hz (0.63 m/s, 4 m/s^2 peaks) in front of a still robot; the odometry
+// (a still base) for the first half, none for the second (the base-frame chains).
+sim_lrf::LegPair swinging_legs(double t) {
+  const double s = 0.10 * std::sin(2 * 3.14159265 * t);
+  return legs_at({0.62 + s, -0.08}, {0.62 - s, 0.08});
+}
+double swinging_speed(double t) { return 0.10 * 2 * 3.14159265 * std::cos(2 * 3.14159265 * t); }
+BaseTwist still_base_until(std::int64_t t_ns, double until_s) {
+  BaseTwist b;
+  b.stamp_ns = t_ns * 1e-9 < until_s ? t_ns : 0;  // then stale: no odometry
+  return b;
+}
+
+TEST(LegTracker, WithLagZeroTheOutputIsTheFiltersAndTheSmootherDoesNotChangeThem) {
+  SyntheticRig a(ust_noise(), {"lrf_left_link", "lrf_right_link"}, 9);
+  SyntheticRig b(ust_noise(), {"lrf_left_link", "lrf_right_link"}, 9);
+  a.set_odometry([](std::int64_t t) { return still_base_until(t, 2.0); });
+  b.set_odometry([](std::int64_t t) { return still_base_until(t, 2.0); });
+  LegTracker t0(with_lag(0.0), a.mounts()), t2(with_lag(0.05), b.mounts());
+  bool odometry = false, fallback = false;
+  for (std::size_t k = 0; k < 160; ++k) {
+    const LegTrackerOutput& o0 = a.step(t0, k, swinging_legs);
+    b.step(t2, k, swinging_legs);
+    // Lag 0: published = the filters' output at the newest scan (as before the smoother).
+    expect_same_output(o0, t0.filtered_output(), k);
+    // A lagged tracker runs the very same filters.
+    expect_same_output(o0, t2.filtered_output(), k);
+    odometry = odometry || o0.odometry == OdometryStatus::kUsed;
+    fallback = fallback || o0.odometry == OdometryStatus::kStale;
+  }
+  EXPECT_TRUE(odometry);
+  EXPECT_TRUE(fallback);
+}
+
+TEST(LegTracker, TheSmootherPublishesTheStepLagBeforeWithItsStampAndStates) {
+  SyntheticRig a(ust_noise(), {"lrf_left_link", "lrf_right_link"}, 11);
+  SyntheticRig b(ust_noise(), {"lrf_left_link", "lrf_right_link"}, 11);
+  a.set_odometry([](std::int64_t t) { return still_base_until(t, 3.0); });
+  b.set_odometry([](std::int64_t t) { return still_base_until(t, 3.0); });
+  LegTracker t0(with_lag(0.0), a.mounts()), t2(with_lag(0.05), b.mounts());
+  std::vector<LegTrackerOutput> filtered;
+  double e2[2][2] = {{0, 0}, {0, 0}};  // [odometry, fallback][filtered, smoothed]
+  std::size_t n[2] = {0, 0};
+  for (std::size_t k = 0; k < 240; ++k) {
+    filtered.push_back(a.step(t0, k, swinging_legs));
+    const LegTrackerOutput& o = b.step(t2, k, swinging_legs);
+    // 2 scans (50 ms) back: that step's stamp, states, confidences, covariances, reason.
+    const LegTrackerOutput& f = filtered[k < 2 ? 0 : k - 2];
+    ASSERT_EQ(o.stamp_ns, f.stamp_ns) << k;
+    ASSERT_EQ(o.left.state, f.left.state) << k;
+    ASSERT_EQ(o.right.state, f.right.state) << k;
+    ASSERT_EQ(o.left.confidence, f.left.confidence) << k;
+    ASSERT_EQ(o.right.covariance, f.right.covariance) << k;
+    ASSERT_EQ(o.left.unseen_s, f.left.unseen_s) << k;
+    ASSERT_EQ(o.status, f.status) << k;
+    ASSERT_EQ(o.odometry, f.odometry) << k;
+    ASSERT_STREQ(o.reason, f.reason) << k;
+    if (k < 20 || !o.left.active() || !o.right.active()) continue;
+    // Against the truth at the published stamp: the smoothed output and the filtered output
+    // of that same step.
+    const double t = static_cast<double>(o.stamp_ns) * 1e-9;
+    const sim_lrf::LegPair g = swinging_legs(t);
+    const Eigen::Vector2d vl(swinging_speed(t), 0.0), vr(-swinging_speed(t), 0.0);
+    const int m = o.odometry == OdometryStatus::kUsed ? 0 : 1;
+    e2[m][0] += (f.left.velocity - vl).squaredNorm() + (f.right.velocity - vr).squaredNorm();
+    e2[m][1] += (o.left.velocity - vl).squaredNorm() + (o.right.velocity - vr).squaredNorm();
+    EXPECT_LT((o.left.position - g.left).norm(), 0.02) << k;
+    EXPECT_LT((o.right.position - g.right).norm(), 0.02) << k;
+    n[m] += 2;
+  }
+  ASSERT_GT(n[0], 50u);
+  ASSERT_GT(n[1], 50u);
+  const char* names[2] = {"odometry frame (IMM)", "base frame (CA)"};
+  for (int m = 0; m < 2; ++m) {
+    const double fr = std::sqrt(e2[m][0] / n[m]), sm = std::sqrt(e2[m][1] / n[m]);
+    std::cout << "legs swinging at 1 Hz, " << names[m] << ": velocity RMSE filtered " << fr * 100
+              << " cm/s, smoothed 50 ms back " << sm * 100 << " cm/s\n";
+    EXPECT_LT(sm, 0.8 * fr) << names[m];
+  }
 }
 
 TEST(LegTracker, RefusesNoSensors) {
