@@ -13,6 +13,11 @@
 //                     [--lasers both|left|right] [--config FILE] [--csv FILE]
 //                     [--odometry on|off] [--odom-rate 100] [--odom-latency 0.01]
 //                     [--odom-wheel-noise 0.05] [--odom-wheel-scale 0.02] [--base-yaw-deg 0]
+//                     [--lag S]
+//
+// Fixed-lag smoother (tracker.smoother.lag_s, or --lag): the output is the estimate of an
+// earlier step, stamped with that step's time; the truth is taken at the output's stamp, and
+// the rays on each leg (occlusion statistics) are those of the scans of the step it is for.
 //
 // Odometry: the tracker is given the base's twist as dtr-leg-tracker computes it from
 // dtr/joints/state: the gait's true base twist (base frame) turned into the three wheel
@@ -104,6 +109,7 @@ int main(int argc, char** argv) {
   std::string odometry = "on";
   double odom_rate = 100.0, odom_latency = 0.01, odom_wheel_noise = 0.05, odom_wheel_scale = 0.02;
   double base_yaw_deg = 0.0;
+  double lag = -1.0;
   app.add_option("--odometry", odometry, "Give the tracker the base's odometry: on, off")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
@@ -117,9 +123,14 @@ int main(int argc, char** argv) {
   app.add_option("--base-yaw-deg", base_yaw_deg,
                  "The base turns A sin(2 pi t / 4 s) (deg; 0: never, the default gait)")
       ->capture_default_str();
+  app.add_option("--lag", lag, "Fixed-lag smoother lag (s; default: the configuration's smoother.lag_s)");
   CLI11_PARSE(app, argc, argv);
 
-  const lt::NodeConfig node = lt::load_node_config(config);
+  lt::NodeConfig node = lt::load_node_config(config);
+  if (lag >= 0.0) {
+    node.tracker.smoother.lag_s = lag;
+    lt::validate(node.tracker, "--lag");
+  }
   const std::string urdf = std::string(DTR_CONFIG_DIR) + "/robot.urdf";
   sl::SensorModel model;
   sl::NoiseModel nm;
@@ -196,6 +207,15 @@ int main(int argc, char** argv) {
            "lvx,lvy,rvx,rvy,left_state,right_state,confidence,left_rays,right_rays\n";
   }
   const double warmup = 1.0;
+  // Per step: the filtered output's stamp and the rays on each leg in its scans (the
+  // smoothed output is for an earlier step: its occlusion statistics are that step's).
+  struct StepRays {
+    std::int64_t stamp_ns;
+    int left_hits[2], right_hits[2];
+  };
+  std::vector<StepRays> step_rays;
+  double lag_sum = 0.0;
+  std::size_t lag_n = 0;
   // Scans of the right sensor (later phase) trigger steps: both have delivered by then.
   for (std::size_t k = 0;; ++k) {
     const double t0_right = k * T + sensors[1].phase_s;
@@ -299,6 +319,18 @@ int main(int argc, char** argv) {
     sum_candidates += o.candidates;
     max_points = std::max<std::size_t>(max_points, o.points);
 
+    step_rays.push_back({tracker.filtered_output().stamp_ns,
+                         {sensors[0].left_hits, sensors[1].left_hits},
+                         {sensors[0].right_hits, sensors[1].right_hits}});
+    const StepRays* sr = &step_rays.back();
+    for (std::size_t q = step_rays.size(); q-- > 0;) {
+      if (step_rays[q].stamp_ns <= o.stamp_ns) {
+        sr = &step_rays[q];
+        break;
+      }
+    }
+    lag_sum += static_cast<double>(tracker.filtered_output().stamp_ns - o.stamp_ns) * 1e-9;
+    ++lag_n;
     const double t = static_cast<double>(o.stamp_ns) * 1e-9;
     const sl::GaitSample g = gait.at(t);
     // Truth in the base frame: r_b = R^T (p - b), v_b = R^T (v - v_base) - omega x r_b.
@@ -332,10 +364,10 @@ int main(int argc, char** argv) {
       }
     }
     const bool use0 = lasers != "right", use1 = lasers != "left";
-    const int rays[2] = {(use0 ? sensors[0].left_hits : 0) + (use1 ? sensors[1].left_hits : 0),
-                         (use0 ? sensors[0].right_hits : 0) + (use1 ? sensors[1].right_hits : 0)};
-    const bool one_laser_blind[2] = {std::min(sensors[0].left_hits, sensors[1].left_hits) < 3,
-                                     std::min(sensors[0].right_hits, sensors[1].right_hits) < 3};
+    const int rays[2] = {(use0 ? sr->left_hits[0] : 0) + (use1 ? sr->left_hits[1] : 0),
+                         (use0 ? sr->right_hits[0] : 0) + (use1 ? sr->right_hits[1] : 0)};
+    const bool one_laser_blind[2] = {std::min(sr->left_hits[0], sr->left_hits[1]) < 3,
+                                     std::min(sr->right_hits[0], sr->right_hits[1]) < 3};
     if (out) {
       out << t << "," << sl::waltz_figure_name(g.figure) << "," << tl.x() << "," << tl.y() << ","
           << tr.x() << "," << tr.y() << "," << o.left.position.x() << "," << o.left.position.y()
@@ -399,6 +431,8 @@ int main(int argc, char** argv) {
               "UST-10LX %s (%s, %s), noise %.1f mm, mixed pixels %.0f %%\n",
               repeats, duration, step_us.size(), lasers == "both" ? "x 2" : lasers.c_str(), frames[0],
               frames[1], noise * 1e3, mixed * 100);
+  std::printf("fixed-lag smoother: lag_s %.3f; published stamp behind the newest step by %.1f ms on average\n",
+              node.tracker.smoother.lag_s, lag_n ? lag_sum / lag_n * 1e3 : 0.0);
   std::printf("processing time per pair of 1081-point scans (thread CPU time): median %.1f us, p99 %.1f us, "
               "max %.1f us (target < 500 us); wall clock: median %.1f us, p99 %.1f us\n",
               percentile(step_cpu_us, 0.5), percentile(step_cpu_us, 0.99), percentile(step_cpu_us, 1.0),
