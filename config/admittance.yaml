@@ -68,8 +68,9 @@ input_delay:                    # an input takes effect at the first step at lea
                                 # alone say which step used it (exact dtr-replay --regression);
                                 # a later arrival is applied at once and counted (health
                                 # inputs_late). docs/admittance.md "When inputs take effect".
-  joint_state_s: 0.012          # the servo stamps the SYNC of the cycle before it publishes (4 ms)
-  legs_s: 0.1                   # leg tracks carry their scan's time (pairing, 25 ms sweeps)
+  joint_state_s: 0.02           # the topic's deadline; the servo stamps the SYNC of the cycle before it publishes (4 ms)
+  legs_s: 0.15                  # leg tracks carry the time of their estimate: the scans' minus the
+                                # tracker's smoother lag (0.05 s), published after both scans are in
   gains_s: 0.3                  # the coach stamps gains with the figure end it scored and holds its
                                 # inputs 100 ms to put them in stamp order (docs/coach.md)
   stop_s: 0.005                 # stop requests are stamped when sent; <= 0.05

@@ -22,6 +22,8 @@ dtr_add_test(coach_cli SOURCES coach_cli_test.cpp LABELS coach TIMEOUT 120)
 add_dependencies(test_coach_cli dtr-coach)
 dtr_add_test(coach_node SOURCES coach_node_test.cpp DEPS dtr::coach_node dtr::testing
   LABELS coach TIMEOUT 60)
+dtr_add_test(coach_input_order SOURCES coach_input_order_test.cpp DEPS dtr::coach_node
+  LABELS coach TIMEOUT 60)
 dtr_add_test(coach_run SOURCES coach_run_test.cpp DEPS dtr::coach_store dtr::common
   LABELS coach dds TIMEOUT 120)
 add_dependencies(test_coach_run dtr-coach)

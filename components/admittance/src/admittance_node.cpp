@@ -26,6 +26,8 @@ namespace dtr::admittance::cli {
 namespace {
 
 constexpr const char* kName = "admittance";
+// header.source of the commands of the shutdown ramp and the final stop commands.
+constexpr const char* kShutdownSource = "admittance-shutdown";
 
 template <std::size_t N, typename S>
 void copy_fixed(std::array<char, N>& out, const S& s) {
@@ -75,7 +77,8 @@ class AdmittanceNode : public Component {
     c_joint_rej_ = health_->add_counter("joints_rejected");
     c_publish_err_ = health_->add_counter("publish_errors");
     c_idle_ = health_->add_counter("clock_steps");
-    c_late_ = health_->add_counter("inputs_late");
+    // Inputs a recording cannot reproduce: applied after their due step, or lost on the way.
+    c_late_ = health_->add_counter("inputs_late_or_lost");
     spdlog::info("dtr-admittance: {} mode, lesson {} ({} figures at {} bars/min, student {}), "
                  "figures from {}",
                  mode_name(cfg_.mode), lesson_path, core_->motion_generator().lesson_length(),
@@ -100,6 +103,7 @@ class AdmittanceNode : public Component {
     if (!command_w_.raw()) return;
     msg::JointCommand cmd;
     cmd.header().stamp_ns(time_now());
+    cmd.header().source(kShutdownSource);
     cmd.mode(msg::MODE_VELOCITY);
     cmd.stop(true);
     for (int i = 0; i < 3; ++i) command_w_.write(cmd);
@@ -171,6 +175,7 @@ class AdmittanceNode : public Component {
         j.velocity[i] = joint_msg_.velocity()[i];
         j.drive_state[i] = joint_msg_.drive_state()[i];
       }
+      count_gap(last_joint_seq_, joint_msg_.header().seq(), joints_missed_);
       scheduler_.push_joints(j, joint_msg_.header().seq());
     }
     const std::uint64_t wr = wrench_r_.counters().rejected.load();
@@ -196,6 +201,7 @@ class AdmittanceNode : public Component {
         l.partner_velocity[i] = legs_msg_.partner_velocity()[i];
       }
       l.confidence = legs_msg_.confidence();
+      count_gap(last_legs_seq_, legs_msg_.header().seq(), legs_missed_);
       scheduler_.push_legs(legs_msg_.header().stamp_ns(), legs_msg_.header().seq(), l);
     }
     while (stop_r_.take(stop_msg_)) {
@@ -211,6 +217,13 @@ class AdmittanceNode : public Component {
       scheduler_.push_stop(stop_msg_.header().stamp_ns(), stop_msg_.header().seq(), s);
     }
     scheduler_.release(t, inputs_);
+    if (joints_missed_ + legs_missed_ != missed_seen_) {
+      // A best-effort sample this reader never got (a recorder may have it): the steps after
+      // it used another one than a replay of the recording will.
+      missed_seen_ = joints_missed_ + legs_missed_;
+      spdlog::warn("dtr-admittance: samples lost before reaching the controller (seq gaps): {} joint "
+                   "state(s), {} leg track(s) so far", joints_missed_, legs_missed_);
+    }
     const InputScheduler::Counters& k = scheduler_.counters();
     if (k.late != late_seen_) {
       // Rare by design (the delays cover the transport); each one makes this run's replay
@@ -231,6 +244,12 @@ class AdmittanceNode : public Component {
       spdlog::warn("dtr-admittance: {}", schedule_problem_.data());
       health_->set_last_error(schedule_problem_.data());
     }
+  }
+
+  // Per-writer seq: a jump is a lost sample (a writer restart, seq going back, is not).
+  void count_gap(std::uint64_t& last, std::uint64_t seq, std::uint64_t& missed) noexcept {
+    if (last != 0 && seq > last + 1) missed += seq - last - 1;
+    last = seq;
   }
 
   void count_error(const char* e) noexcept {
@@ -312,7 +331,7 @@ class AdmittanceNode : public Component {
     health_->set_counter(c_joint_rej_, static_cast<double>(joints_rejected_seen_));
     health_->set_counter(c_publish_err_, static_cast<double>(publish_errors_));
     health_->set_counter(c_idle_, static_cast<double>(clock_steps_));
-    health_->set_counter(c_late_, static_cast<double>(scheduler_.counters().late));
+    health_->set_counter(c_late_, static_cast<double>(scheduler_.counters().late + joints_missed_ + legs_missed_));
     rate_.record(last_step_mono_);
     health_->set_loop_rate(rate_.hz());
   }
@@ -328,6 +347,10 @@ class AdmittanceNode : public Component {
     // A pause of one servo cycle (well inside its 20 ms command deadline) so that a recorder
     // receives the announcement before the first command of the ramp.
     std::this_thread::sleep_for(std::chrono::milliseconds(4));
+    // The ramp's commands name themselves (the servo takes them like any other): a replay
+    // tells them from the controller's steps by their source, whatever order a recorder got
+    // them and the announcement in.
+    command_msg_.header().source(kShutdownSource);
     const std::int64_t t0 = monotonic_ns();
     bool first = true;
     while (monotonic_ns() - t0 < 3'000'000'000LL) {
@@ -397,6 +420,11 @@ class AdmittanceNode : public Component {
 
   InputScheduler scheduler_{InputDelayConfig{}};
   std::uint64_t late_seen_ = 0;
+  std::uint64_t last_joint_seq_ = 0;
+  std::uint64_t last_legs_seq_ = 0;
+  std::uint64_t joints_missed_ = 0;
+  std::uint64_t legs_missed_ = 0;
+  std::uint64_t missed_seen_ = 0;
   std::uint64_t ahead_seen_ = 0;
   std::uint64_t overflow_seen_ = 0;
   std::array<char, 160> schedule_problem_{};

@@ -522,18 +522,47 @@ const Eigen::Vector3d& RobotModel::joint_axis_in_base(std::size_t joint) const n
 
 Eigen::Matrix<double, 7, 7> RobotModel::motion_space_inertia(
     const JointPositions& q) const noexcept {
+  // Every frame in the base at q, each from its parent's (one product per frame, not one
+  // per frame and ancestor: the controller recomputes Md whenever the arm moves). Up to
+  // kMemoFrames on the stack (no allocation); a bigger model takes the chain per frame.
+  constexpr std::size_t kMemoFrames = 64;
+  std::array<Eigen::Isometry3d, kMemoFrames> in_base;
+  std::array<bool, kMemoFrames> known{};
+  const bool memo = frames_.size() <= kMemoFrames;
+  auto base_of = [&](FrameId id) -> Eigen::Isometry3d {
+    if (!memo) return frame_in_base(id, q);
+    if (!known[id]) {
+      // The unknown chain up from id, then down from the first known ancestor (or the base).
+      std::array<FrameId, kMemoFrames> chain;
+      std::size_t n = 0;
+      FrameId i = id;
+      while (i != kBaseFrame && !known[i]) {
+        chain[n++] = i;
+        i = frames_[i].parent;
+      }
+      Eigen::Isometry3d t = i == kBaseFrame ? Eigen::Isometry3d::Identity() : in_base[i];
+      while (n > 0) {
+        const FrameId c = chain[--n];
+        t = t * local(frames_[c], q);
+        in_base[c] = t;
+        known[c] = true;
+      }
+      if (id == kBaseFrame) return Eigen::Isometry3d::Identity();
+    }
+    return in_base[id];
+  };
   // Joint frames (= child frames) of q1..q4 in the base at q.
   std::array<Eigen::Vector3d, kJointCount> axis{};
   std::array<Eigen::Vector3d, kJointCount> point{};
   for (std::size_t j = kQ1; j < kJointCount; ++j) {
-    const Eigen::Isometry3d t = frame_in_base(joint_child_[j], q);
+    const Eigen::Isometry3d t = base_of(joint_child_[j]);
     axis[j] = t.linear() * frames_[joint_child_[j]].axis;
     point[j] = t.translation();
   }
   Eigen::Matrix<double, 7, 7> m = Eigen::Matrix<double, 7, 7>::Zero();
   for (FrameId i = 0; i < frames_.size(); ++i) {
     const Frame& f = frames_[i];
-    const Eigen::Isometry3d t = frame_in_base(i, q);
+    const Eigen::Isometry3d t = base_of(i);
     const Eigen::Vector3d c = t * f.com;
     const Eigen::Matrix3d inertia = t.linear() * f.inertia * t.linear().transpose();
     Eigen::Matrix<double, 3, 7> jv = Eigen::Matrix<double, 3, 7>::Zero();

@@ -82,13 +82,15 @@ void AdmittanceRegressionCore::feed(const std::string& topic, std::uint64_t log_
   if (!problem_.empty()) return;
   if (topic == topics::kHealth.name) {
     // The controller's health going inactive after it ran: the shutdown ramp starts.
-    if (!tools::deserialize_payload(data, size, health_msg_) ||
-        std::strcmp(health_msg_.header().source().c_str(), kSource) != 0) {
+    // Only the controller's own (decoding a Health constructs its counters: microseconds).
+    tools::SampleHeaderView h;
+    if (!tools::read_sample_header(data, size, h) || h.source != kSource ||
+        !tools::deserialize_payload(data, size, health_msg_)) {
       return;
     }
     if (have_first_ && shutdown_log_ == 0 && health_msg_.state() == msg::LC_INACTIVE) shutdown_log_ = log_time_ns;
     for (const msg::Counter& c : health_msg_.counters()) {
-      if (c.name() != "inputs_late" || !(c.value() > static_cast<double>(late_recorded_))) continue;
+      if (c.name() != "inputs_late_or_lost" || !(c.value() > static_cast<double>(late_recorded_))) continue;
       if (late_recorded_ == 0) late_recorded_at_ = log_time_ns;
       late_recorded_ = static_cast<std::uint64_t>(c.value());
     }
@@ -357,10 +359,10 @@ std::string AdmittanceRegressionCore::notes() const {
   if (k.overflow > 0) add(std::to_string(k.overflow) + " stop request(s) dropped: more than the scheduler holds were pending");
   if (late_recorded_ > 0) {
     add("the controller counted " + std::to_string(late_recorded_) + " input(s) that reached it after their due step "
-        "(health inputs_late; the first in its health at log time " + std::to_string(late_recorded_at_) +
-        " ns): it applied each at the step after it arrived, not where its stamp says, which a "
-        "recording does not hold (a difference after such a step is expected; a late gains sample before the "
-        "lesson starts changes nothing)");
+        "or never (health inputs_late_or_lost, its log names which; the first in its health at log time " +
+        std::to_string(late_recorded_at_) + " ns): the steps after one used other inputs than the recording "
+        "gives (a difference from there is expected; a late gains sample before the lesson starts changes "
+        "nothing)");
   }
   if (shutdown_log_ != 0) {
     add("the controller announced its shutdown at log time " + std::to_string(shutdown_log_) + " ns: " +

@@ -10,6 +10,7 @@
 #include "dtr/coach/coach_store.hpp"
 #include "dtr/common/topics.hpp"
 #include "dtr/tools/cdr_payload.hpp"
+#include "dtr/tools/sample_header.hpp"
 
 namespace dtr::replay {
 
@@ -61,8 +62,10 @@ void CoachRegressionCore::feed(const std::string& topic, std::uint64_t log_time_
     while (!order_.push(event_in_, now)) handle_next(true, out);
     return;
   }
-  if (topic == topics::kHealth.name && tools::deserialize_payload(data, size, health_) &&
-      health_.component_name() == "coach") {
+  // Only the coach's own (decoding a Health constructs its counters: microseconds).
+  tools::SampleHeaderView h;
+  if (topic == topics::kHealth.name && tools::read_sample_header(data, size, h) && h.source == "dtr-coach" &&
+      tools::deserialize_payload(data, size, health_) && health_.component_name() == "coach") {
     for (const msg::Counter& c : health_.counters()) {
       if (c.name() == "couple_states_missed") missed_recorded_ = static_cast<std::uint64_t>(c.value());
       if (c.name() == "events_late") late_recorded_ = static_cast<std::uint64_t>(c.value());

@@ -35,19 +35,30 @@ RegressionRunner::RegressionRunner(std::vector<std::unique_ptr<RegressionCore>> 
 
 // Byte comparison that honours ignored header.seq / header.source when the rest of the
 // layout is the same (equal source lengths); anything else goes to the field comparison.
+// A recorded payload carries the writer's trailing alignment padding (Fast DDS rounds the
+// serialized size up to 4 bytes, zeros) that a fresh serialization does not: left out. The
+// encapsulation options (bytes 2-3) are not compared either.
 bool RegressionRunner::equal_fast(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) const {
   if (a == b) return true;
-  if (!ignore_seq_) return false;
+  const std::size_t len = std::min(a.size(), b.size());
+  const std::vector<std::uint8_t>& longer = a.size() > b.size() ? a : b;
+  if (len < 4 || longer.size() - len > 3) return false;
+  for (std::size_t i = len; i < longer.size(); ++i) {
+    if (longer[i] != 0) return false;
+  }
+  if (std::memcmp(a.data(), b.data(), 2) != 0) return false;  // representation
+  if (!ignore_seq_) return std::memcmp(a.data() + 4, b.data() + 4, len - 4) == 0;
   tools::SampleHeaderView ha, hb;
   if (!tools::read_sample_header(a.data(), a.size(), ha) || !tools::read_sample_header(b.data(), b.size(), hb)) {
     return false;
   }
-  if (ha.source.size() != hb.source.size() || a.size() != b.size()) return false;
+  if (ha.source.size() != hb.source.size()) return false;
   if (!ignore_source_ && ha.source != hb.source) return false;
   const std::size_t tail = 24 + ha.source.size() + 1;
-  return std::memcmp(a.data(), b.data(), 12) == 0 &&  // encapsulation + stamp_ns
-         std::memcmp(a.data() + 20, b.data() + 20, 4) == 0 &&
-         std::memcmp(a.data() + tail, b.data() + tail, a.size() - tail) == 0;
+  if (tail > len) return false;
+  return std::memcmp(a.data() + 4, b.data() + 4, 8) == 0 &&  // stamp_ns
+         std::memcmp(a.data() + 20, b.data() + 20, 4) == 0 &&  // source length
+         std::memcmp(a.data() + tail, b.data() + tail, len - tail) == 0;
 }
 
 bool RegressionRunner::match(Stream& s, RegressionResult& r) {

@@ -76,14 +76,17 @@ class Writer {
   Writer() = default;
   // Validates, stamps header.seq (and header.source), writes. Returns the problem (a
   // static string) or nullptr on success. Never throws, never allocates for bounded types.
+  // header.seq counts the samples that passed validation, so a gap at a reader is a sample
+  // lost on the way, not one this writer refused.
   const char* write(T& sample) noexcept {
     if (writer_ == nullptr) return "writer not created";
-    sample.header().seq(++seq_);
+    sample.header().seq(seq_ + 1);
     if (sample.header().source().size() == 0) sample.header().source(source_);
     if (const char* e = validate_message(sample)) {
       counters_->rejected.fetch_add(1, std::memory_order_relaxed);
       return e;
     }
+    ++seq_;
     if (!writer_->write(&sample)) return "DataWriter::write failed";
     counters_->samples.fetch_add(1, std::memory_order_relaxed);
     return nullptr;

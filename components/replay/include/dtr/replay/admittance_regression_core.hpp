@@ -15,7 +15,7 @@
 //  - joint states, leg tracks, gains and stop requests go through the node's own
 //    admittance::InputScheduler: each takes effect at the first step at least its
 //    input_delay after its stamp, so the stamps say which step used it. The node counts a
-//    sample that reached it after its due step (health counter inputs_late); only such a
+//    sample that reached it after its due step or never (health counter inputs_late_or_lost); only such a
 //    step cannot be reproduced, and a difference after one is reported with it;
 //  - dtr/couple/state is written on every step number that is a multiple of
 //    output.couple_state_decimation, with seq = step / decimation.
@@ -116,7 +116,7 @@ class AdmittanceRegressionCore : public RegressionCore {
   std::deque<std::uint64_t> wrench_rejected_;      // orders of invalid recorded wrenches
   std::deque<std::uint64_t> joints_rejected_;      // orders of invalid recorded joint states
   admittance::InputScheduler scheduler_;
-  std::uint64_t late_recorded_ = 0;                // the controller's health inputs_late, latest
+  std::uint64_t late_recorded_ = 0;                // the controller's health inputs_late_or_lost, latest
   std::uint64_t late_recorded_at_ = 0;             // log time it first became > 0
 
   admittance::CoreInputs in_{};
