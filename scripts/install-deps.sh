@@ -7,7 +7,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev liburdfdom-dev liburdfdom-headers-dev libyaml-cpp-dev libcli11-dev
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev sqlite3
-  libopencv-dev libzstd-dev liblz4-dev cyclonedds-dev cyclonedds-tools libmsgpack-cxx-dev
+  libopencv-dev libzstd-dev liblz4-dev zlib1g-dev cyclonedds-dev cyclonedds-tools libmsgpack-cxx-dev
   python3 python3-can python3-msgpack python3-matplotlib gnuplot-nox
   iproute2 xvfb procps
 )

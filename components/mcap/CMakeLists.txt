@@ -3,7 +3,8 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(DTR_ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(DTR_LZ4 REQUIRED IMPORTED_TARGET liblz4)
+find_package(ZLIB REQUIRED)  # CRC-32 (crc32.cpp)
 
 dtr_add_library(mcap
   SOURCES src/crc32.cpp src/compression.cpp src/mcap_writer.cpp src/mcap_reader.cpp
-  PRIVATE_DEPS PkgConfig::DTR_ZSTD PkgConfig::DTR_LZ4)
+  PRIVATE_DEPS PkgConfig::DTR_ZSTD PkgConfig::DTR_LZ4 ZLIB::ZLIB)

@@ -36,6 +36,8 @@ void rewrite(const std::string& in, const std::string& out,
   w.open(out, mcap::WriterOptions{});
   std::map<std::uint16_t, std::uint16_t> ids;
   std::map<std::string, int> n;
+  // Attachments are collected while reading (they live at the start of the file).
+  r.read([](const mcap::MessageView&) { return false; });
   for (const auto& a : r.attachments()) w.add_attachment(a.name, a.media_type, a.log_time, a.create_time, a.data);
   r.read([&](const mcap::MessageView& m) {
     if (!ids.count(m.channel->id)) {
@@ -92,8 +94,8 @@ TEST(ReplayGolden, TheSimulatedLessonThroughTheAdmittanceAndCoachCoresIsIdentica
   std::string out, err;
   ASSERT_EQ(run(replay({kAdmittanceGolden, "--regression"}), dir, 120, &out, &err), 0) << out << err;
   EXPECT_NE(out.find("regression: identical"), std::string::npos) << out;
-  EXPECT_NE(out.find("dtr/joints/command 10192"), std::string::npos) << out;
-  EXPECT_NE(out.find("dtr/couple/state 1019"), std::string::npos) << out;
+  EXPECT_NE(out.find("dtr/joints/command 10393"), std::string::npos) << out;
+  EXPECT_NE(out.find("dtr/couple/state 1039"), std::string::npos) << out;
   EXPECT_NE(out.find("dtr/lesson/figure 6"), std::string::npos) << out;
   EXPECT_NE(out.find("dtr/coach/gains 1"), std::string::npos) << out;
   EXPECT_NE(err.find("lesson " + kAdmittanceGolden + " (attachment lesson.yaml)"), std::string::npos) << err;
@@ -132,6 +134,11 @@ TEST(ReplayGolden, AChangedAdmittanceOutputIsReportedWithTimeTopicAndField) {
             std::string::npos)
       << out;
   EXPECT_NE(out.find("dtr/joints/command 3499"), std::string::npos) << out;  // identical before it
+  // --keep-going: the whole recording is compared; one changed command is one difference
+  // (the core's outputs do not depend on the recorded commands, only on the inputs).
+  EXPECT_EQ(run(replay({bad_cmd, "--regression", "--keep-going"}), dir, 120, &out, &err), 1) << out << err;
+  EXPECT_NE(out.find("on dtr/joints/command, output #3500 of core admittance"), std::string::npos) << out;
+  EXPECT_NE(out.find(" output(s) identical before it; 1 of "), std::string::npos) << out;
 
   const std::string bad_couple = dir + "/bad_couple.mcap";
   tamper<msg::CoupleState>(kAdmittanceGolden, bad_couple, "dtr/couple/state", 360,
@@ -192,7 +199,7 @@ TEST(ReplayGolden, LostAdmittanceCommandsAreReconstructedFromTheWrenchesOrNamed)
   drop(dir + "/lost.mcap", 3000, 3003, 0, 0);
   ASSERT_EQ(run(replay({dir + "/lost.mcap", "--regression", "--cores", "admittance"}), dir, 120, &out, &err), 0)
       << out << err;
-  EXPECT_NE(out.find("dtr/joints/command 10189"), std::string::npos) << out;
+  EXPECT_NE(out.find("dtr/joints/command 10390"), std::string::npos) << out;
   EXPECT_NE(err.find("3 whose command the recording lost"), std::string::npos) << err;
   // Their wrenches lost too: which steps ran cannot be known; the core says so.
   int first_wrench = 0;

@@ -247,8 +247,10 @@ class AdmittanceNode : public Component {
   }
 
   // Per-writer seq: a jump is a lost sample (a writer restart, seq going back, is not).
+  // Counted once the lesson runs: while the controller waits for its inputs (start-up,
+  // DDS matching) its readers are not drained in time and the gaps mean nothing.
   void count_gap(std::uint64_t& last, std::uint64_t seq, std::uint64_t& missed) noexcept {
-    if (last != 0 && seq > last + 1) missed += seq - last - 1;
+    if (last != 0 && seq > last + 1 && core_->state() != CoreState::waiting) missed += seq - last - 1;
     last = seq;
   }
 

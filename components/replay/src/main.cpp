@@ -55,6 +55,7 @@ struct Options {
   bool loop = false;
   bool info = false;
   bool regression = false;
+  bool keep_going = false;
   std::vector<std::string> cores;
   std::string coach_config;
   std::string coach_mode;
@@ -221,6 +222,7 @@ int regression(const Options& o, const ReplayConfig& cfg) {
   mcap::McapReader rd;
   rd.open(o.file);
   RegressionRunner runner(std::move(cores), cfg.regression.ignore_fields);
+  runner.keep_going(o.keep_going);
   const RegressionResult r = runner.run(rd);
   const double took = static_cast<double>(monotonic_ns() - t0) * 1e-9;
   if (!r.file_problem.empty()) {
@@ -232,9 +234,18 @@ int regression(const Options& o, const ReplayConfig& cfg) {
   for (const auto& [t, n] : r.compared_per_topic) per += (per.empty() ? "" : ", ") + t + " " + std::to_string(n);
   if (!r.identical) {
     std::printf("regression: DIFFERENT: %s\n", r.difference.c_str());
-    std::printf("regression: %llu output(s) identical before it (%s), %llu input(s) fed\n",
-                static_cast<unsigned long long>(r.compared), per.empty() ? "none" : per.c_str(),
-                static_cast<unsigned long long>(r.inputs));
+    if (o.keep_going && r.differing > 0) {
+      std::printf("regression: %llu output(s) identical before it; %llu of %llu output(s) compared differ (%s), "
+                  "%llu input(s) fed; %.3f s of recording in %.3f s (%.0fx real time)\n",
+                  static_cast<unsigned long long>(r.before_difference), static_cast<unsigned long long>(r.differing),
+                  static_cast<unsigned long long>(r.compared), per.empty() ? "none" : per.c_str(),
+                  static_cast<unsigned long long>(r.inputs), r.recording_s, took,
+                  took > 0 ? r.recording_s / took : 0.0);
+    } else {
+      std::printf("regression: %llu output(s) identical before it (%s), %llu input(s) fed\n",
+                  static_cast<unsigned long long>(r.compared), per.empty() ? "none" : per.c_str(),
+                  static_cast<unsigned long long>(r.inputs));
+    }
     return 1;
   }
   std::printf("regression: identical: %llu output(s) compared (%s), %llu start-up output(s) skipped, %llu input(s) fed; "
@@ -428,6 +439,9 @@ int main(int argc, char** argv) {
   app.add_flag("--info", o.info, "Print what the recording holds and exit (status 3 if it is damaged)");
   app.add_flag("--regression", o.regression,
                "Feed the recorded inputs through the cores and compare their outputs with the recorded ones");
+  app.add_flag("--keep-going", o.keep_going,
+               "--regression: compare every output instead of stopping at the first difference (prints the first "
+               "and how many differ)");
   app.add_option("--cores", o.cores, "Cores for --regression (coach, admittance; default: config)")->delimiter(',');
   app.add_option("--coach-config", o.coach_config, "Coach configuration for --regression (default: the "
                                                    "recording's coach.yaml attachment, else config/coach.yaml)");

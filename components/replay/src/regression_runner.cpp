@@ -68,23 +68,26 @@ bool RegressionRunner::match(Stream& s, RegressionResult& r) {
     const Produced& pro = s.produced[s.prod_head];
     ++s.matched;
     if (!equal_fast(rec.payload, pro.payload)) {
+      std::string what;
       const tools::TypeInfo* type = reg.by_topic(s.topic);
       tools::Value a, b;
       std::string ea = type ? reg.decoder().decode(type->name, rec.payload.data(), rec.payload.size(), a) : "unknown type";
       std::string eb = type ? reg.decoder().decode(type->name, pro.payload.data(), pro.payload.size(), b) : "unknown type";
-      std::string where = seconds(rec.log_time, first_log_) + " (log time " + std::to_string(rec.log_time) +
-                          " ns) on " + s.topic + ", output #" + std::to_string(s.matched) + " of core " +
-                          s.core->name();
       if (!ea.empty() || !eb.empty()) {
-        r.difference = "first difference at " + where + ": " +
-                       (!ea.empty() ? "the recorded sample does not decode: " + ea
-                                    : "the core's sample does not decode: " + eb);
-        return false;
+        what = !ea.empty() ? "the recorded sample does not decode: " + ea : "the core's sample does not decode: " + eb;
+      } else if (auto d = tools::first_difference(a, b, ignore_)) {
+        what = "field " + (d->path.empty() ? std::string("(whole sample)") : d->path) + ": recorded " + d->left +
+               ", replayed " + d->right;
       }
-      if (auto d = tools::first_difference(a, b, ignore_)) {
-        r.difference = "first difference at " + where + ": field " + (d->path.empty() ? "(whole sample)" : d->path) +
-                       ": recorded " + d->left + ", replayed " + d->right;
-        return false;
+      if (!what.empty()) {
+        if (r.differing++ == 0) {
+          const std::string where = seconds(rec.log_time, first_log_) + " (log time " + std::to_string(rec.log_time) +
+                                    " ns) on " + s.topic + ", output #" + std::to_string(s.matched) + " of core " +
+                                    s.core->name();
+          r.difference = "first difference at " + where + ": " + what;
+          r.before_difference = r.compared;
+        }
+        if (!keep_going_) return false;
       }
     }
     ++r.compared;

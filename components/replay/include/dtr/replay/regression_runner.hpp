@@ -24,6 +24,10 @@ struct RegressionResult {
   std::map<std::string, std::uint64_t> compared_per_topic;
   double recording_s = 0.0;        // span of the recording's log times
   std::vector<std::string> notes;  // per core
+  // With keep_going: outputs that differed (the first is `difference`) and how many were
+  // compared identical before it.
+  std::uint64_t differing = 0;
+  std::uint64_t before_difference = 0;
 };
 
 class RegressionRunner {
@@ -31,6 +35,9 @@ class RegressionRunner {
   RegressionRunner(std::vector<std::unique_ptr<RegressionCore>> cores,
                    std::vector<std::string> ignore_fields);
   RegressionResult run(mcap::McapReader& reader);
+  // Compare every output instead of stopping at the first difference (the run then takes a
+  // full pass: how far the outputs diverge, and the speed of a pass).
+  void keep_going(bool on) noexcept { keep_going_ = on; }
 
  private:
   struct Recorded {
@@ -60,6 +67,7 @@ class RegressionRunner {
   bool ignore_source_ = false;
   std::vector<std::unique_ptr<Stream>> streams_;
   std::uint64_t first_log_ = 0;
+  bool keep_going_ = false;
 };
 
 }  // namespace dtr::replay
