@@ -59,6 +59,7 @@ void CoachRegressionCore::feed(const std::string& topic, std::uint64_t log_time_
       ++undecodable_;
       return;
     }
+    if (event_in_.kind() == msg::FIGURE_END) end_stamps_.insert(event_in_.header().stamp_ns());
     while (!order_.push(event_in_, now)) handle_next(true, out);
     return;
   }
@@ -119,7 +120,13 @@ void CoachRegressionCore::handle_event(std::vector<CoreOutput>& out) {
 }
 
 bool CoachRegressionCore::startup_output(const std::string& topic, const tools::Value& recorded) const {
-  if (topic == topics::kGains.name) return true;  // before any scored figure: the latched start-up gains
+  // Gains answer a figure end and carry its stamp; others are the latched start-up gains
+  // (asked while the core has produced no gains yet, which with the input order's 100 ms
+  // hold is also true of the first answer, so the stamp decides).
+  if (topic == topics::kGains.name) {
+    const tools::Value* stamp = recorded.find("header.stamp_ns");
+    return stamp == nullptr || end_stamps_.count(stamp->as_int()) == 0;
+  }
   if (topic == topics::kFeedback.name) {
     const tools::Value* figure = recorded.find("figure");
     const tools::Value* end = recorded.find("session_end");

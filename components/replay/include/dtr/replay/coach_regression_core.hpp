@@ -8,6 +8,7 @@
 // couple states stamped within it; the live coach's health (couple_states_missed,
 // events_late) says whether it saw inputs the recording cannot reproduce.
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,7 @@ class CoachRegressionCore : public RegressionCore {
   msg::Health health_;
   std::uint64_t missed_recorded_ = 0;  // the live coach's couple_states_missed, latest
   std::uint64_t late_recorded_ = 0;    // ... events_late
+  std::set<std::int64_t> end_stamps_;  // stamps of the figure ends fed (gains answer them)
   msg::CoupleState couple_in_;
   msg::AdmittanceGains gains_;
   msg::CoachFeedback feedback_;
