@@ -267,8 +267,10 @@ void AdmittanceCore::step(const CoreInputs& in, CoreOutputs& out) noexcept {
     for (const auto s : j.drive_state) drives_ok = drives_ok && s == msg::DRIVE_OPERATION_ENABLED;
   }
 
-  // 4. Fi and Fd
-  if (inputs_ok) {
+  // 4. Fi and Fd. Not before the lesson starts: what a controller that is still waiting has
+  // received depends on when its readers matched (a recording started earlier has more), and
+  // nothing uses the force then.
+  if (inputs_ok && started_) {
     const Axes raw = wrench_.map(in.wrench.frame, in.wrench.force, in.wrench.torque, q_);
     for (std::size_t i = 0; i < kAxes; ++i) fi_[i] = cfg_.axes[i].interaction ? raw[i] : 0.0;
     if (!all_finite(fi_)) fi_ = Axes{};
@@ -281,7 +283,7 @@ void AdmittanceCore::step(const CoreInputs& in, CoreOutputs& out) noexcept {
   // 5. gains (guarded, rate-limited), partner estimate
   if (in.gains.fresh) decide_gains(in.gains, out);
   gains_.step(dt);
-  if (in.legs.fresh) {
+  if (in.legs.fresh && started_) {  // the partner is engaged once the lesson runs
     const auto before = estimator_.ignored();
     estimator_.update(in.legs.partner_position, in.legs.partner_velocity, in.legs.confidence, fi_);
     if (estimator_.ignored() == before) ++counters_.legs_used;
@@ -387,7 +389,7 @@ void AdmittanceCore::step(const CoreInputs& in, CoreOutputs& out) noexcept {
 
   out.xd_dot = xd;
   out.xc_dot = torque_mode ? x_dot_ : cmd;
-  out.x_dot = x_dot_;
+  out.x_dot = started_ ? x_dot_ : Axes{};  // as Fi: not before the lesson starts
   out.fi = fi_;
   out.fd = fd;
   out.kd = gains_.kd();

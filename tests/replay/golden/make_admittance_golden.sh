@@ -18,7 +18,8 @@ trap 'rm -rf "$tmp"' EXIT
 "$build/tests/dtr_test_mcap_cut" "$tmp/run/lesson.mcap" "$out" \
   --topics 'dtr/ft/wrench,dtr/joints/*,dtr/legs,dtr/coach/*,dtr/safety/stop,dtr/couple/state,dtr/lesson/figure,dtr/health' \
   --end-offset 12.6 --attach "$tmp/run/lesson.yaml"
-# A run whose controller took an input after its due step (health inputs_late, printed in
-# the notes) does not replay exactly: record it again.
+# A run whose controller took an input after its due step or lost one (health
+# inputs_late_or_lost, printed in the notes) may not replay exactly: record it again until
+# it does (on a loaded 2-core machine about one run in two).
 "$build/bin/dtr-replay" "$out" --regression
 echo "golden: $out"
