@@ -1,8 +1,10 @@
 # Tests of components/leg_tracker (core, driver, executable) and components/sim_lrf.
 set(_unit geometry leg_detector leg_tracker timestamp_mapper config)
+# TIMEOUT 600: leg_tracker_leg_tracker takes a few seconds, but ~170 s under ASan + UBSan
+# (Debug) next to another test on 2 cores.
 foreach(name IN LISTS _unit)
   dtr_add_test(leg_tracker_${name} SOURCES ${name}_test.cpp
-    DEPS dtr::leg_tracker_core dtr::sim_lrf dtr::testing LABELS leg_tracker TIMEOUT 120)
+    DEPS dtr::leg_tracker_core dtr::sim_lrf dtr::testing LABELS leg_tracker TIMEOUT 600)
 endforeach()
 dtr_add_test(leg_tracker_scip_client SOURCES scip_client_test.cpp
   DEPS dtr::leg_tracker_driver dtr::sim_lrf LABELS leg_tracker TIMEOUT 120)
