@@ -5,6 +5,24 @@
 #include <cmath>
 
 namespace dtr::leg_tracker {
+namespace {
+
+// Constant acceleration per axis ([p, v, a]), v and a decaying by `decay` (1: none), and the
+// white-jerk process noise for unit intensity: LegKalmanCA and the swing model of LegImm.
+void constant_acceleration_model(double dt, double decay, Eigen::Matrix3d& F, Eigen::Matrix3d& Q) noexcept {
+  F = Eigen::Matrix3d::Identity();
+  F(0, 1) = dt * decay;
+  F(0, 2) = 0.5 * dt * dt * decay;
+  F(1, 1) = decay;
+  F(1, 2) = dt * decay;
+  F(2, 2) = decay;
+  const double dt2 = dt * dt, dt3 = dt2 * dt, dt4 = dt3 * dt, dt5 = dt4 * dt;
+  Q << dt5 / 20.0, dt4 / 8.0, dt3 / 6.0,
+       dt4 / 8.0, dt3 / 3.0, dt2 / 2.0,
+       dt3 / 6.0, dt2 / 2.0, dt;
+}
+
+}  // namespace
 
 void LegKalman::reset(const Eigen::Vector2d& position, double position_sigma,
                       double velocity_sigma) noexcept {
@@ -75,18 +93,9 @@ void LegKalmanCA::reset(const Eigen::Vector2d& position, double position_sigma,
 
 void LegKalmanCA::predict(double dt, double jerk_sigma, double decay) noexcept {
   if (!(dt > 0.0)) return;
-  Matrix3 F = Matrix3::Identity();
-  F(0, 1) = dt * decay;
-  F(0, 2) = 0.5 * dt * dt * decay;
-  F(1, 1) = decay;
-  F(1, 2) = dt * decay;
-  F(2, 2) = decay;
+  Matrix3 F, Q;
+  constant_acceleration_model(dt, decay, F, Q);
   const double q = jerk_sigma * jerk_sigma;
-  const double dt2 = dt * dt, dt3 = dt2 * dt, dt4 = dt3 * dt, dt5 = dt4 * dt;
-  Matrix3 Q;
-  Q << dt5 / 20.0, dt4 / 8.0, dt3 / 6.0,
-       dt4 / 8.0, dt3 / 3.0, dt2 / 2.0,
-       dt3 / 6.0, dt2 / 2.0, dt;
   x_ = F * x_;
   P_ = F * P_ * F.transpose() + q * Q;
 }
@@ -159,18 +168,9 @@ void LegImm::predict(double dt, const LegImmParams& p, double decay) noexcept {
   }
   // Swing: constant acceleration, white jerk.
   {
-    Matrix3 F = Matrix3::Identity();
-    F(0, 1) = dt * decay;
-    F(0, 2) = 0.5 * dt * dt * decay;
-    F(1, 1) = decay;
-    F(1, 2) = dt * decay;
-    F(2, 2) = decay;
+    Matrix3 F, Q;
+    constant_acceleration_model(dt, decay, F, Q);
     const double q = p.swing_jerk_sigma * p.swing_jerk_sigma;
-    const double dt2 = dt * dt, dt3 = dt2 * dt, dt4 = dt3 * dt, dt5 = dt4 * dt;
-    Matrix3 Q;
-    Q << dt5 / 20.0, dt4 / 8.0, dt3 / 6.0,
-         dt4 / 8.0, dt3 / 3.0, dt2 / 2.0,
-         dt3 / 6.0, dt2 / 2.0, dt;
     x_[kSwing] = F * xm[kSwing];
     for (int a = 0; a < 2; ++a) P_[kSwing][a] = F * Pm[kSwing][a] * F.transpose() + q * Q;
   }

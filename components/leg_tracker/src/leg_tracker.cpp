@@ -243,6 +243,11 @@ void LegTracker::chain_world_start(int side) noexcept {
     n.m[k].from = n.m[k].post;
     for (int a = 0; a < 2; ++a) n.m[k].Pfrom[a] = n.m[k].Ppost[a];
   }
+  set_base(n);
+}
+
+// The base pose and twist at the node's time (to publish it back in the base frame).
+void LegTracker::set_base(ChainNode& n) const noexcept {
   n.base_x = base_x_;
   n.base_y = base_y_;
   n.base_yaw = base_yaw_;
@@ -261,12 +266,7 @@ void LegTracker::chain_world_predict(int side, double dt, double decay) noexcept
   n.decay = decay;
   n.updates = updates;
   world_node(n, tracks_[side].world, false);
-  n.base_x = base_x_;
-  n.base_y = base_y_;
-  n.base_yaw = base_yaw_;
-  n.vx = twist_.vx;
-  n.vy = twist_.vy;
-  n.wz = twist_.wz;
+  set_base(n);
 }
 
 void LegTracker::chain_world_update(int side) noexcept {

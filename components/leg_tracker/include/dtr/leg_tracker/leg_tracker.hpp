@@ -190,6 +190,7 @@ class LegTracker {
   void chain_ca_update(int side) noexcept;
   void chain_world_start(int side) noexcept;
   void chain_world_predict(int side, double dt, double decay) noexcept;
+  void set_base(ChainNode& n) const noexcept;
   void chain_world_update(int side) noexcept;
   void publish() noexcept;
   void smooth_leg(int side, LegEstimate& e) const noexcept;
