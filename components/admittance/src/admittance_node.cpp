@@ -13,6 +13,7 @@
 
 #include "admittance_commands.hpp"
 #include "dtr/admittance/admittance_core.hpp"
+#include "dtr/admittance/input_messages.hpp"
 #include "dtr/admittance/input_scheduler.hpp"
 #include "dtr/admittance/output_messages.hpp"
 #include "dtr/common/dds.hpp"
@@ -167,16 +168,8 @@ class AdmittanceNode : public Component {
   // InputScheduler: the stamps, not the arrival, say which step uses a sample).
   void read_inputs(std::int64_t t) noexcept {
     while (joints_r_.take(joint_msg_)) {
-      JointInput j;
-      j.present = true;
-      j.stamp_ns = joint_msg_.header().stamp_ns();
-      for (std::size_t i = 0; i < kAxes; ++i) {
-        j.position[i] = joint_msg_.position()[i];
-        j.velocity[i] = joint_msg_.velocity()[i];
-        j.drive_state[i] = joint_msg_.drive_state()[i];
-      }
       count_gap(last_joint_seq_, joint_msg_.header().seq(), joints_missed_);
-      scheduler_.push_joints(j, joint_msg_.header().seq());
+      scheduler_.push_joints(joint_input(joint_msg_), joint_msg_.header().seq());
     }
     const std::uint64_t wr = wrench_r_.counters().rejected.load();
     inputs_.wrench.rejected = wr != wrench_rejected_seen_;
@@ -185,31 +178,14 @@ class AdmittanceNode : public Component {
     inputs_.joints.rejected = jr != joints_rejected_seen_;
     joints_rejected_seen_ = jr;
     while (gains_r_.take(gains_msg_)) {
-      GainsInput g;
-      g.fresh = true;
-      for (std::size_t i = 0; i < kAxes; ++i) {
-        g.kd[i] = gains_msg_.kd()[i];
-        g.kf[i] = gains_msg_.kf()[i];
-      }
-      scheduler_.push_gains(gains_msg_.header().stamp_ns(), gains_msg_.header().seq(), g);
+      scheduler_.push_gains(gains_msg_.header().stamp_ns(), gains_msg_.header().seq(), gains_input(gains_msg_));
     }
     while (legs_r_.take(legs_msg_)) {
-      LegsInput l;
-      l.fresh = true;
-      for (std::size_t i = 0; i < 2; ++i) {
-        l.partner_position[i] = legs_msg_.partner_position()[i];
-        l.partner_velocity[i] = legs_msg_.partner_velocity()[i];
-      }
-      l.confidence = legs_msg_.confidence();
       count_gap(last_legs_seq_, legs_msg_.header().seq(), legs_missed_);
-      scheduler_.push_legs(legs_msg_.header().stamp_ns(), legs_msg_.header().seq(), l);
+      scheduler_.push_legs(legs_msg_.header().stamp_ns(), legs_msg_.header().seq(), legs_input(legs_msg_));
     }
     while (stop_r_.take(stop_msg_)) {
-      StopInput s;
-      copy_fixed(s.source, stop_msg_.header().source());
-      s.active = stop_msg_.active();
-      s.reason = stop_msg_.reason();
-      copy_fixed(s.detail, stop_msg_.detail());
+      const StopInput s = stop_input(stop_msg_);
       if (std::strcmp(s.source.data(), kName) != 0) {
         spdlog::warn("dtr-admittance: stop request from {}: {} {} ({})", s.source.data(),
                      s.active ? "stop" : "clear", stop_reason_name(s.reason), s.detail.data());

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "dtr/admittance/admittance_core.hpp"
+#include "dtr/admittance/input_messages.hpp"
 #include "dtr/admittance/output_messages.hpp"
 #include "dtr/common/message_validation.hpp"
 #include "dtr/common/robot_model.hpp"
@@ -137,16 +138,7 @@ void AdmittanceRegressionCore::feed(const std::string& topic, std::uint64_t log_
     } else if (validate_message(joint_msg_) != nullptr) {
       joints_rejected_.push_back(order);
     } else {
-      const msg::JointState& m = joint_msg_;
-      JointInput j;
-      j.present = true;
-      j.stamp_ns = m.header().stamp_ns();
-      for (std::size_t i = 0; i < kAxes; ++i) {
-        j.position[i] = m.position()[i];
-        j.velocity[i] = m.velocity()[i];
-        j.drive_state[i] = m.drive_state()[i];
-      }
-      scheduler_.push_joints(j, m.header().seq());
+      scheduler_.push_joints(joint_input(joint_msg_), joint_msg_.header().seq());
     }
   } else if (topic == topics::kLegTracks.name) {
     if (!tools::deserialize_payload(data, size, legs_msg_)) {
@@ -154,15 +146,7 @@ void AdmittanceRegressionCore::feed(const std::string& topic, std::uint64_t log_
     } else if (validate_message(legs_msg_) != nullptr) {
       ++rejected_inputs_;
     } else {
-      const msg::LegTracks& m = legs_msg_;
-      LegsInput l;
-      l.fresh = true;
-      for (std::size_t i = 0; i < 2; ++i) {
-        l.partner_position[i] = m.partner_position()[i];
-        l.partner_velocity[i] = m.partner_velocity()[i];
-      }
-      l.confidence = m.confidence();
-      scheduler_.push_legs(m.header().stamp_ns(), m.header().seq(), l);
+      scheduler_.push_legs(legs_msg_.header().stamp_ns(), legs_msg_.header().seq(), legs_input(legs_msg_));
     }
   } else if (topic == topics::kGains.name) {
     if (!tools::deserialize_payload(data, size, gains_msg_)) {
@@ -170,14 +154,7 @@ void AdmittanceRegressionCore::feed(const std::string& topic, std::uint64_t log_
     } else if (validate_message(gains_msg_) != nullptr) {
       ++rejected_inputs_;
     } else {
-      const msg::AdmittanceGains& m = gains_msg_;
-      GainsInput g;
-      g.fresh = true;
-      for (std::size_t i = 0; i < kAxes; ++i) {
-        g.kd[i] = m.kd()[i];
-        g.kf[i] = m.kf()[i];
-      }
-      scheduler_.push_gains(m.header().stamp_ns(), m.header().seq(), g);
+      scheduler_.push_gains(gains_msg_.header().stamp_ns(), gains_msg_.header().seq(), gains_input(gains_msg_));
     }
   } else if (topic == topics::kStop.name) {
     if (!tools::deserialize_payload(data, size, stop_in_msg_)) {
@@ -185,13 +162,7 @@ void AdmittanceRegressionCore::feed(const std::string& topic, std::uint64_t log_
     } else if (validate_message(stop_in_msg_) != nullptr) {
       ++rejected_inputs_;
     } else {
-      const msg::StopRequest& m = stop_in_msg_;
-      StopInput st;
-      copy_fixed(st.source, m.header().source());
-      st.active = m.active();
-      st.reason = m.reason();
-      copy_fixed(st.detail, m.detail());
-      scheduler_.push_stop(m.header().stamp_ns(), m.header().seq(), st);
+      scheduler_.push_stop(stop_in_msg_.header().stamp_ns(), stop_in_msg_.header().seq(), stop_input(stop_in_msg_));
     }
   }
   run_ready(log_time_ns, false, out);
