@@ -1,7 +1,6 @@
 # dtr-foxglove: the live bridge to Foxglove (Foxglove WebSocket protocol on Boost.Beast),
 # and dtr::foxglove_scene, the Foxglove schemas of the 3D picture (shared with dtr-record).
 find_package(Boost 1.74 REQUIRED)
-find_package(nlohmann_json 3.10 REQUIRED)
 
 dtr_add_library(foxglove_scene
   SOURCES src/schemas.cpp src/scene.cpp

@@ -13,11 +13,12 @@ add_custom_command(
   VERBATIM)
 
 dtr_add_library(dds_tools
-  SOURCES src/value.cpp src/json_parser.cpp src/idl_model.cpp src/cdr_decoder.cpp
+  SOURCES src/value.cpp src/idl_model.cpp src/cdr_decoder.cpp
           src/type_registry.cpp src/raw_pubsub_type.cpp src/qos_summary.cpp
           src/tool_participant.cpp src/value_diff.cpp src/raw_read_loop.cpp src/reader_qos.cpp
           ${DTR_IDL_EMBEDDED}
-  PUBLIC_DEPS dtr::common dtr::idl fastrtps fastcdr)
+  PUBLIC_DEPS dtr::common dtr::idl fastrtps fastcdr
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 # The monitor's functional core: rate windows, the health table, the topology report.
 dtr_add_library(monitor_core

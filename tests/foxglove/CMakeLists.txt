@@ -3,7 +3,6 @@
 # (Node.js, tests/foxglove/package.json; node_modules installed by `npm ci` on first use).
 set(DTR_FOXGLOVE_TEST_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/record
     ${PROJECT_SOURCE_DIR}/tests/common)
-find_package(nlohmann_json 3.10 REQUIRED)
 
 dtr_add_test(foxglove_protocol SOURCES protocol_test.cpp
   DEPS dtr::foxglove_ws nlohmann_json::nlohmann_json LABELS tools TIMEOUT 60)

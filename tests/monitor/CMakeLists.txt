@@ -1,9 +1,9 @@
 # Tests of dtr-monitor and of dtr::dds_tools (IDL model, CDR decoding, type registry).
 set(DTR_MONITOR_TEST_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/record
     ${PROJECT_SOURCE_DIR}/tests/common)
-dtr_add_test(monitor_idl_cdr SOURCES idl_cdr_test.cpp DEPS dtr::dds_tools LABELS tools TIMEOUT 60)
+dtr_add_test(monitor_idl_cdr SOURCES idl_cdr_test.cpp DEPS dtr::dds_tools dtr::testing_json LABELS tools TIMEOUT 60)
 target_include_directories(test_monitor_idl_cdr PRIVATE ${DTR_MONITOR_TEST_INCLUDES})
-dtr_add_test(monitor_core SOURCES monitor_core_test.cpp DEPS dtr::monitor_core dtr::testing LABELS tools TIMEOUT 60)
-dtr_add_test(monitor_process SOURCES monitor_process_test.cpp DEPS dtr::dds_tools LABELS tools TIMEOUT 300)
+dtr_add_test(monitor_core SOURCES monitor_core_test.cpp DEPS dtr::monitor_core dtr::testing dtr::testing_json LABELS tools TIMEOUT 60)
+dtr_add_test(monitor_process SOURCES monitor_process_test.cpp DEPS dtr::dds_tools dtr::testing_json LABELS tools TIMEOUT 300)
 target_include_directories(test_monitor_process PRIVATE ${DTR_MONITOR_TEST_INCLUDES})
 add_dependencies(test_monitor_process dtr-monitor dtr-record dtr-replay dtr_test_publisher)

@@ -10,13 +10,14 @@
 #include <dtr/msg/dtrTypeObject.h>
 
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "dtr/tools/cdr_decoder.hpp"
 #include "dtr/tools/cdr_payload.hpp"
 #include "dtr/tools/idl_model.hpp"
 #include "dtr/tools/idl_text.hpp"
-#include "dtr/tools/json_parser.hpp"
+#include "dtr/testing/json_value.hpp"
 #include "dtr/tools/type_registry.hpp"
 #include "typed_samples.hpp"
 
@@ -160,7 +161,7 @@ TEST(CdrDecoder, EverySampleOfEveryTypeDecodesToItsValues) {
       // The JSON line reads back to the same values.
       Value back;
       std::string err;
-      ASSERT_TRUE(parse_json(v.to_json(), back, err)) << err;
+      ASSERT_TRUE(testing::parse_json(v.to_json(), back, err)) << err;
       EXPECT_EQ(testing::semantic_difference(v, back), "") << spec.name;
       EXPECT_EQ(t->validate(bytes.data(), bytes.size()), nullptr) << spec.name;
     }
@@ -189,6 +190,23 @@ TEST(CdrDecoder, EverySampleOfEveryTypeDecodesToItsValues) {
   if (!h.counters().empty()) {
     EXPECT_EQ(v.find("counters[0].name")->as_string(), h.counters()[0].name().to_string());
   }
+}
+
+TEST(Value, JsonLinesStayValidJsonWhateverTheStringsBytes) {
+  // A DDS string carries any octets: quotes, control characters and bytes that are not
+  // UTF-8 must still give a line a strict parser (nlohmann::json) reads.
+  Value v = Value::object();
+  v.set("detail", Value::string(std::string("a \"quote\" \\ tab\t nl\n bell\x07 end")));
+  v.set("raw", Value::string(std::string("ok \xff\xfe \xc3 bad")));
+  v.set("utf8", Value::string("caf\xc3\xa9"));
+  v.set("nan", Value::real(std::numeric_limits<double>::quiet_NaN()));
+  Value back;
+  std::string err;
+  ASSERT_TRUE(testing::parse_json(v.to_json(), back, err)) << err << ": " << v.to_json();
+  EXPECT_EQ(back.find("detail")->as_string(), v.find("detail")->as_string());
+  EXPECT_EQ(back.find("raw")->as_string(), "ok \xef\xbf\xbd\xef\xbf\xbd \xef\xbf\xbd bad");  // U+FFFD each
+  EXPECT_EQ(back.find("utf8")->as_string(), "caf\xc3\xa9");
+  EXPECT_TRUE(back.find("nan")->is_null());
 }
 
 TEST(CdrDecoder, BigEndianPayloadsDecodeToo) {

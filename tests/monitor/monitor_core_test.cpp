@@ -9,7 +9,7 @@
 #include "dtr/monitor/rate_window.hpp"
 #include "dtr/monitor/topology_report.hpp"
 #include "dtr/testing/malloc_counter.hpp"
-#include "dtr/tools/json_parser.hpp"
+#include "dtr/testing/json_value.hpp"
 #include "dtr/tools/qos_summary.hpp"
 #include "dtr/tools/value_diff.hpp"
 
@@ -92,7 +92,7 @@ TEST(HealthTable, VerdictsPerComponent) {
   EXPECT_NE(text.find("drive 3 fault 0x2310"), std::string::npos) << text;
   Value v;
   std::string err;
-  ASSERT_TRUE(tools::parse_json(t.render_json(now), v, err)) << err;
+  ASSERT_TRUE(testing::parse_json(t.render_json(now), v, err)) << err;
   ASSERT_EQ(v.find("components")->items().size(), 7u);
   const Value& first = v.find("components")->items()[0];  // sorted by name: admittance
   EXPECT_EQ(first.find("component")->as_string(), "admittance");
@@ -145,7 +145,7 @@ TEST(TopologyReport, FindsQosAndTypeMismatches) {
   EXPECT_NE(text.find("type dtr::msg::Wrench is not the topic table's dtr::msg::LegTracks"), std::string::npos) << text;
   Value v;
   std::string err;
-  ASSERT_TRUE(tools::parse_json(r.render_json(), v, err)) << err;
+  ASSERT_TRUE(testing::parse_json(r.render_json(), v, err)) << err;
   EXPECT_EQ(v.find("mismatch_count")->as_uint(), 3u);
   EXPECT_EQ(v.find("topics[0].topic")->as_string(), "dtr/coach/gains");
   EXPECT_EQ(v.find("topics[0].writers[0].qos.reliability")->as_string(), "best_effort");

@@ -24,7 +24,7 @@
 #include "dtr/common/identity.hpp"
 #include "dtr/common/stop_latch.hpp"
 #include "dtr/common/topics.hpp"
-#include "dtr/tools/json_parser.hpp"
+#include "dtr/testing/json_value.hpp"
 #include "dtr/tools/value.hpp"
 #include "typed_samples.hpp"
 #include "tool_test_support.hpp"
@@ -53,7 +53,7 @@ std::vector<Value> json_lines(const std::string& out) {
   for (const auto& l : lines_of(out)) {
     Value x;
     std::string err;
-    EXPECT_TRUE(tools::parse_json(l, x, err)) << err << ": " << l;
+    EXPECT_TRUE(testing::parse_json(l, x, err)) << err << ": " << l;
     v.push_back(std::move(x));
   }
   return v;
@@ -141,7 +141,7 @@ TEST(MonitorProcess, ListShowsParticipantsTopicsQosAndMismatches) {
   ASSERT_EQ(run(monitor(domain, {"list", "--json", "--wait", "2"}), dir, 30, &out, &err), 0) << err;
   Value v;
   std::string perr;
-  ASSERT_TRUE(tools::parse_json(out, v, perr)) << perr << out;
+  ASSERT_TRUE(testing::parse_json(out, v, perr)) << perr << out;
   bool publisher_seen = false;
   for (const auto& p : v.find("participants")->items()) {
     if (p.find("name")->as_string() == "dtr-test-publisher") publisher_seen = true;

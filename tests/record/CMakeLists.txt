@@ -21,6 +21,6 @@ endfunction()
 dtr_tools_test(mcap_roundtrip SOURCES mcap_roundtrip_test.cpp DEPS dtr::mcap TIMEOUT 60)
 dtr_tools_test(mcap_recovery SOURCES mcap_recovery_test.cpp DEPS dtr::mcap TIMEOUT 120)
 dtr_tools_test(record_core SOURCES record_core_test.cpp DEPS dtr::record_core TIMEOUT 60)
-dtr_tools_test(mcap_foxglove SOURCES mcap_foxglove_test.cpp DEPS dtr::record_core dtr::dds_tools TIMEOUT 300)
-dtr_tools_test(record_process SOURCES record_process_test.cpp DEPS dtr::mcap dtr::dds_tools
+dtr_tools_test(mcap_foxglove SOURCES mcap_foxglove_test.cpp DEPS dtr::record_core dtr::dds_tools dtr::testing_json TIMEOUT 300)
+dtr_tools_test(record_process SOURCES record_process_test.cpp DEPS dtr::mcap dtr::dds_tools dtr::testing_json
   NEEDS dtr-record dtr-replay dtr_test_publisher TIMEOUT 300)

@@ -6,7 +6,7 @@
 
 #include "dtr/record/recording.hpp"
 #include "dtr/tools/cdr_payload.hpp"
-#include "dtr/tools/json_parser.hpp"
+#include "dtr/testing/json_value.hpp"
 #include "dtr/tools/qos_summary.hpp"
 #include "dtr/tools/type_registry.hpp"
 #include "node_checker.hpp"
@@ -68,7 +68,7 @@ TEST_P(FoxgloveReaders, OpenTheFileAndDecodeEveryMessageLikeWeDo) {
   ASSERT_FALSE(lines.empty()) << err;
   Value summary;
   std::string perr;
-  ASSERT_TRUE(tools::parse_json(lines.back(), summary, perr)) << perr << ": " << lines.back();
+  ASSERT_TRUE(testing::parse_json(lines.back(), summary, perr)) << perr << ": " << lines.back();
   EXPECT_EQ(rc, 0) << lines.back() << "\n" << err;
   ASSERT_NE(summary.find("ok"), nullptr);
   EXPECT_TRUE(summary.find("ok")->as_bool()) << summary.find("errors")->to_json();
@@ -90,7 +90,7 @@ TEST_P(FoxgloveReaders, OpenTheFileAndDecodeEveryMessageLikeWeDo) {
   ASSERT_EQ(lines.size(), expected.size() + 1);
   for (std::size_t k = 0; k < expected.size(); ++k) {
     Value line;
-    ASSERT_TRUE(tools::parse_json(lines[k], line, perr)) << perr;
+    ASSERT_TRUE(testing::parse_json(lines[k], line, perr)) << perr;
     EXPECT_EQ(line.find("topic")->as_string(), expected[k].first);
     const std::string d = testing::semantic_difference(expected[k].second, *line.find("message"));
     EXPECT_EQ(d, "") << expected[k].first << " message " << k << ": " << d << "\n ours:  "

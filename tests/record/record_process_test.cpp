@@ -9,7 +9,7 @@
 
 #include "dtr/mcap/mcap_reader.hpp"
 #include "dtr/tools/cdr_payload.hpp"
-#include "dtr/tools/json_parser.hpp"
+#include "dtr/testing/json_value.hpp"
 #include "dtr/tools/sample_header.hpp"
 #include "node_checker.hpp"
 #include "typed_samples.hpp"
@@ -147,7 +147,7 @@ TEST(RecordProcess, SurvivesKill9UpToTheLastCompleteChunk) {
   ASSERT_FALSE(lines.empty()) << err;
   tools::Value v;
   std::string perr;
-  ASSERT_TRUE(tools::parse_json(lines.back(), v, perr)) << perr;
+  ASSERT_TRUE(testing::parse_json(lines.back(), v, perr)) << perr;
   // An independent stream reader reads exactly the same records before the cut.
   EXPECT_EQ(v.find("stream.messages")->as_uint(), rep.messages) << lines.back();
 }

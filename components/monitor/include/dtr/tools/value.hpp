@@ -71,7 +71,7 @@ class Value {
 
 // Shortest text that reads back to the same double ("0.1", "1e-07", "123.675").
 std::string format_double(double v);
-// JSON string literal with escapes.
+// JSON string literal with escapes (nlohmann::json; bytes that are not UTF-8 become U+FFFD).
 void append_json_string(std::string& out, std::string_view s);
 
 }  // namespace dtr::tools
