@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev liburdfdom-dev liburdfdom-headers-dev libyaml-cpp-dev libcli11-dev
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev sqlite3
   libopencv-dev libzstd-dev liblz4-dev zlib1g-dev cyclonedds-dev cyclonedds-tools libmsgpack-cxx-dev
-  python3 python3-can python3-msgpack python3-matplotlib gnuplot-nox
+  python3 python3-can python3-msgpack python3-matplotlib python3-yaml
   iproute2 xvfb procps libsystemd-dev dpkg-dev bc openssl
   libboost-dev nlohmann-json3-dev
   clang-14 libclang-rt-14-dev

@@ -12,7 +12,7 @@ set(_lesson_src src/lesson_stub.cpp)
 set(_lesson_deps)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/lesson.cpp)
   set(_lesson_src src/lesson.cpp src/lesson_observer.cpp src/faults.cpp src/pki.cpp src/netns_boards.cpp)
-  set(_lesson_deps dtr_mcap SQLite::SQLite3)
+  set(_lesson_deps dtr_mcap SQLite::SQLite3 nlohmann_json::nlohmann_json)
 endif()
 dtr_add_executable(launch
   SOURCES src/main.cpp ${_lesson_src}

@@ -42,11 +42,12 @@ if [ ! -f "$TMP/run/summary.json" ]; then echo "FAIL: dtr-launch lesson --boards
 left=$(ip netns list | awk '{print $1}' | grep "^dtr$PID-" || true)
 if [ -n "$left" ]; then echo "FAIL: the launcher left namespaces: $left"; exit 1; fi
 python3 - "$TMP/run/summary.json" "$SRC/config/joint_servo.yaml" <<'PY'
-import json, re, sys
+import json, sys
+import yaml
 s = json.load(open(sys.argv[1]))
-servo = open(sys.argv[2]).read()
-timeout_ms = float(re.search(r"^\s+timeout_s:\s*([0-9.]+)", servo, re.M).group(1)) * 1e3
-cycle_ms = 1e3 / float(re.search(r"^cycle_hz:\s*([0-9.]+)", servo, re.M).group(1))
+servo = yaml.safe_load(open(sys.argv[2]))
+timeout_ms = float(servo["commands"]["timeout_s"]) * 1e3
+cycle_ms = 1e3 / float(servo["cycle_hz"])
 fail = []
 print("boards:", [(b["name"], b["address"], b["processes"]) for b in s["boards"]])
 if [b["name"] for b in s["boards"]] != ["base", "control", "head"]: fail.append("boards: %s" % s["boards"])

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Reproduces the paper's Fig. 4(b) and Fig. 5 with the coach's own code.
 #   tools/coach/reproduce.sh [BUILD_DIR] [OUT_DIR]
-# Needs a built dtr-coach (BUILD_DIR/bin/dtr-coach) and gnuplot (Debian: gnuplot-nox).
+# Needs a built dtr-coach (BUILD_DIR/bin/dtr-coach) and python3-matplotlib (plot_coach.py).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-$here/../../build/default}
@@ -10,10 +10,6 @@ coach=$build/bin/dtr-coach
 mkdir -p "$out"
 "$coach" zones --max-n 100 --out "$out/fig4b_zones.csv"
 "$coach" simulate --practices 200 --out "$out/fig5_cps.csv"
-if command -v gnuplot >/dev/null; then
-  gnuplot -e "in='$out/fig4b_zones.csv'; out='$out/fig4b_zones.png'" "$here/plot_fig4b.gp"
-  gnuplot -e "in='$out/fig5_cps.csv'; out='$out/fig5_cps.png'; levels=6" "$here/plot_fig5.gp"
-else
-  echo "gnuplot not found: CSV only (apt-get install gnuplot-nox for the plots)" >&2
-fi
+python3 "$here/plot_coach.py" fig4b "$out/fig4b_zones.csv" "$out/fig4b_zones.png"
+python3 "$here/plot_coach.py" fig5 "$out/fig5_cps.csv" "$out/fig5_cps.png"
 echo "figures in: $out"

@@ -12,7 +12,8 @@ import argparse
 import json
 import math
 import os
-import re
+
+import yaml  # python3-yaml
 
 from dtr_plots import BANDS, ZONE_COLOURS, colour_bands, col, plt, read_csv, save
 
@@ -31,23 +32,15 @@ def load_json(path):
 def scenario_stops(path):
     """(at_s, duration_s) of the scripted stops of a scenario file, lesson clock."""
     try:
-        text = open(path).read()
+        with open(path) as f:
+            doc = yaml.safe_load(f) or {}
     except OSError:
         return []
-    try:
-        import yaml
-
-        doc = yaml.safe_load(text) or {}
-        out = []
-        for b in doc.get("behaviours") or []:
-            if b.get("kind") == "stop":
-                out.append((float(b.get("at_s", 0)), float(b.get("duration_s", float("inf")))))
-        return out
-    except Exception:  # no PyYAML: the simple flow style of our files
-        out = []
-        for m in re.finditer(r"kind:\s*stop,\s*at_s:\s*([0-9.]+)(?:,\s*duration_s:\s*([0-9.]+))?", text):
-            out.append((float(m.group(1)), float(m.group(2) or "inf")))
-        return out
+    out = []
+    for b in doc.get("behaviours") or []:
+        if b.get("kind") == "stop":
+            out.append((float(b.get("at_s", 0)), float(b.get("duration_s", float("inf")))))
+    return out
 
 
 def fmt(v, digits=1):

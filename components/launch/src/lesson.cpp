@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -193,16 +194,19 @@ int lesson(const LessonOptions& o) {
     copy_if_exists(students / f, out / "students");
 
   {
+    // nlohmann::json: the student's name, the stop reason and the paths are escaped, a NaN
+    // CPS is null, whatever they hold.
+    const auto number = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
+    nlohmann::ordered_json j = {
+        {"student", o.student}, {"mode", o.mode}, {"figures_planned", o.figures},
+        {"figures_started", p.figures_started}, {"figures_scored", p.feedbacks}, {"lesson_ended", ended_ok},
+        {"final_cps", number(p.cps)}, {"colour", p.colour}, {"accuracy", number(p.accuracy)},
+        {"stops", p.stops}, {"operator_resets", observer.resets()}, {"stop_reason", sup.stop_reason()},
+        {"scenario", scenario.string()}, {"students_dir", students.string()}};
+    if (boards) boards->add_summary(j);
+    j["exit_status"] = rc;
     std::ofstream s(out / "summary.json");
-    s << "{\n  \"student\": \"" << o.student << "\",\n  \"mode\": \"" << o.mode << "\",\n"
-      << "  \"figures_planned\": " << o.figures << ",\n  \"figures_started\": " << p.figures_started
-      << ",\n  \"figures_scored\": " << p.feedbacks << ",\n  \"lesson_ended\": " << (ended_ok ? "true" : "false")
-      << ",\n  \"final_cps\": " << p.cps << ",\n  \"colour\": \"" << p.colour << "\",\n  \"accuracy\": " << p.accuracy
-      << ",\n  \"stops\": " << p.stops << ",\n  \"operator_resets\": " << observer.resets()
-      << ",\n  \"stop_reason\": \"" << sup.stop_reason() << "\",\n"
-      << "  \"scenario\": \"" << scenario.string() << "\",\n"
-      << "  \"students_dir\": \"" << students.string() << "\",\n" << (boards ? boards->summary_json() : "")
-      << "  \"exit_status\": " << rc << "\n}\n";
+    s << j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << "\n";
   }
   char summary[256];
   std::snprintf(summary, sizeof summary,

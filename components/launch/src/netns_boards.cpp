@@ -71,16 +71,6 @@ std::string num(double v, int decimals = 3) {
   return b;
 }
 
-std::string quoted(const std::string& s) {
-  std::string r = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') r += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    r += c;
-  }
-  return r + "\"";
-}
-
 bool pid_alive(long pid) { return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM; }
 
 // Namespaces dtr<pid>-* of launchers that died without removing them (SIGKILL).
@@ -475,49 +465,49 @@ std::vector<std::string> NetnsBoards::describe_cuts() const {
   return lines;
 }
 
-std::string NetnsBoards::summary_json() const {
+void NetnsBoards::add_summary(nlohmann::ordered_json& summary) const {
   std::lock_guard<std::mutex> l(m_);
-  std::ostringstream s;
-  s << "  \"boards\": [";
-  for (std::size_t i = 0; i < sim_.board_specs.size(); ++i) {
-    const auto& b = sim_.board_specs[i];
-    s << (i ? "," : "") << "\n    {\"name\": " << quoted(b.name) << ", \"address\": " << quoted(b.address)
-      << ", \"namespace\": " << quoted(prefix_ + "-" + b.name) << ", \"processes\": [";
-    bool first = true;
+  // Rounded to `decimals` (what the figures mean); null when not finite, or, for
+  // `measured`, negative (not measured).
+  const auto fixed = [](double v, int decimals = 3) -> nlohmann::ordered_json {
+    if (!std::isfinite(v)) return nullptr;
+    const double p = std::pow(10.0, decimals);
+    return std::round(v * p) / p;
+  };
+  const auto measured = [&fixed](double v, int decimals = 3) -> nlohmann::ordered_json {
+    return v < 0.0 ? nlohmann::ordered_json() : fixed(v, decimals);
+  };
+  auto boards = nlohmann::ordered_json::array();
+  for (const auto& b : sim_.board_specs) {
+    auto procs = nlohmann::ordered_json::array();
     for (const auto& p : sim_.processes)
-      if (p.board == b.name) {
-        s << (first ? "" : ", ") << quoted(p.name);
-        first = false;
-      }
-    s << "]}";
+      if (p.board == b.name) procs.push_back(p.name);
+    boards.push_back({{"name", b.name}, {"address", b.address}, {"namespace", prefix_ + "-" + b.name},
+                      {"processes", procs}});
   }
-  s << "\n  ],\n  \"operator\": {\"address\": " << quoted(operator_address_) << ", \"namespace\": "
-    << quoted(prefix_ + "-op") << ", \"qos\": " << quoted(operator_qos_) << "},\n";
+  summary["boards"] = boards;
+  summary["operator"] = {{"address", operator_address_}, {"namespace", prefix_ + "-op"}, {"qos", operator_qos_}};
   double wb = -1.0;
-  for (const auto& [c, v] : write_block_ms_) wb = std::max(wb, v);
-  s << "  \"write_block_max_ms\": {";
-  bool first = true;
+  auto blocks = nlohmann::ordered_json::object();
   for (const auto& [c, v] : write_block_ms_) {
-    s << (first ? "" : ", ") << quoted(c) << ": " << num(v, 3);
-    first = false;
+    wb = std::max(wb, v);
+    blocks[c] = fixed(v);
   }
-  s << "},\n  \"link_cuts\": [";
-  for (std::size_t i = 0; i < results_.size(); ++i) {
-    const auto& r = results_[i];
-    s << (i ? "," : "") << "\n    {\"board\": " << quoted(r.cut.board) << ", \"t_s\": " << num(r.cut.t_s)
-      << ", \"d_s\": " << num(r.cut.d_s) << ", \"down_at_s\": " << num(r.down_at_s) << ", \"up_at_s\": "
-      << num(r.up_at_s) << ", \"stop_latency_ms\": " << (r.stop_latency_ms < 0.0 ? "null" : num(r.stop_latency_ms, 1))
-      << ", \"max_write_block_ms\": " << (wb < 0.0 ? "null" : num(wb, 3))
-      << ", \"rediscovery_s\": " << (r.rediscovery_s < 0.0 ? "null" : num(r.rediscovery_s))
-      << ", \"reset_after_s\": " << (r.reset_after_s < 0.0 ? "null" : num(r.reset_after_s))
-      << ", \"cleared_after_s\": " << (r.cleared_after_s < 0.0 ? "null" : num(r.cleared_after_s))
-      << ", \"resumed\": " << (r.resumed ? "true" : "false") << ", \"stop_detail\": " << quoted(r.stop_detail) << "}";
+  summary["write_block_max_ms"] = blocks;
+  auto cuts = nlohmann::ordered_json::array();
+  for (const auto& r : results_) {
+    cuts.push_back({{"board", r.cut.board}, {"t_s", fixed(r.cut.t_s)}, {"d_s", fixed(r.cut.d_s)},
+                    {"down_at_s", measured(r.down_at_s)}, {"up_at_s", measured(r.up_at_s)},
+                    {"stop_latency_ms", measured(r.stop_latency_ms, 1)}, {"max_write_block_ms", measured(wb)},
+                    {"rediscovery_s", measured(r.rediscovery_s)}, {"reset_after_s", measured(r.reset_after_s)},
+                    {"cleared_after_s", measured(r.cleared_after_s)}, {"resumed", r.resumed},
+                    {"stop_detail", r.stop_detail}});
   }
-  s << "\n  ],\n";
-  s << "  \"wrench_latency_us\": {\"hop\": \"base -> operator (bridge)\", \"n\": " << latency_us_.size()
-    << ", \"p50\": " << num(percentile(latency_us_, 0.5), 1) << ", \"p99\": " << num(percentile(latency_us_, 0.99), 1)
-    << ", \"max\": " << num(percentile(latency_us_, 1.0), 1) << "},\n";
-  return s.str();
+  summary["link_cuts"] = cuts;
+  summary["wrench_latency_us"] = {{"hop", "base -> operator (bridge)"}, {"n", latency_us_.size()},
+                                  {"p50", fixed(percentile(latency_us_, 0.5), 1)},
+                                  {"p99", fixed(percentile(latency_us_, 0.99), 1)},
+                                  {"max", fixed(percentile(latency_us_, 1.0), 1)}};
 }
 
 std::unique_ptr<NetnsBoards> make_netns_boards(const std::string& deploy, const std::vector<std::string>& cuts,

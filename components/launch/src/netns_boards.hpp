@@ -21,6 +21,8 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "dtr/common/dds.hpp"
 #include "dtr/launch/deployment.hpp"
 
@@ -86,8 +88,9 @@ class NetnsBoards {
   // The simulated teacher waits for a cut link to be back and its data to flow before it
   // resets (a reset sent into a cut would be delivered late, on the heal).
   bool operator_may_reset() const noexcept;
-  // `"boards": [...], "link_cuts": [...], "wrench_latency_us": {...}` (JSON members, no braces).
-  std::string summary_json() const;
+  // Adds "boards", "operator", "write_block_max_ms", "link_cuts", "wrench_latency_us" to
+  // the run's summary.json.
+  void add_summary(nlohmann::ordered_json& summary) const;
   // Every line of the boards' output (the lesson's supervisor writer): the servo's own log
   // of its stop ("STOP (stale_input): no joint command for N ms"), which a cut link may keep
   // from dtr/safety/stop (its latched sample replaced by the clear before the repair).
