@@ -1,6 +1,6 @@
 # dtr-monitor (DDS diagnostics) and dtr::dds_tools, the library the monitor, the recorder
 # and the replayer share: the IDL model and generic CDR decoding (from the IDL text
-# embedded at build time), the type registry of our 11 types, raw payload readers and
+# embedded at build time), the type registry of our 12 types, raw payload readers and
 # writers, QoS summaries and the tools' participant with discovery.
 set(DTR_IDL_SOURCE ${PROJECT_SOURCE_DIR}/idl/dtr.idl)
 set(DTR_IDL_EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/dtr_idl_text.cpp)

@@ -199,7 +199,7 @@ int lesson(const LessonOptions& o) {
     const auto number = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
     nlohmann::ordered_json j = {
         {"student", o.student}, {"mode", o.mode}, {"figures_planned", o.figures},
-        {"figures_started", p.figures_started}, {"figures_scored", p.feedbacks}, {"lesson_ended", ended_ok},
+        {"figures_started", p.figures_started}, {"figures_scored", p.feedbacks}, {"lesson_ended", ended_ok.load()},
         {"final_cps", number(p.cps)}, {"colour", p.colour}, {"accuracy", number(p.accuracy)},
         {"stops", p.stops}, {"operator_resets", observer.resets()}, {"stop_reason", sup.stop_reason()},
         {"scenario", scenario.string()}, {"students_dir", students.string()}};

@@ -51,7 +51,7 @@ const TypeInfo* topic_type(const tools::ToolParticipant& p, const MonitorOptions
   const auto& reg = TypeRegistry::instance();
   if (!o.type.empty()) {
     if (const TypeInfo* t = reg.lookup(o.type)) return t;
-    why = "unknown type '" + o.type + "' (known: our 11 types, e.g. Wrench or dtr::msg::Wrench)";
+    why = "unknown type '" + o.type + "' (known: our 12 types, e.g. Wrench or dtr::msg::Wrench)";
     return nullptr;
   }
   if (const TypeInfo* t = reg.by_topic(o.topic)) return t;
