@@ -41,7 +41,7 @@ if [ ! -f "$TMP/run/summary.json" ]; then echo "FAIL: dtr-launch lesson --boards
 [ $RC != 0 ] && echo "note: dtr-launch lesson exited with $RC (an overloaded machine's stops: judged on the budgets below)"
 left=$(ip netns list | awk '{print $1}' | grep "^dtr$PID-" || true)
 if [ -n "$left" ]; then echo "FAIL: the launcher left namespaces: $left"; exit 1; fi
-python3 - "$TMP/run/summary.json" "$SRC/config/joint_servo.yaml" <<'PY'
+/usr/bin/python3 - "$TMP/run/summary.json" "$SRC/config/joint_servo.yaml" <<'PY'  # Debian python3-yaml
 import json, sys
 import yaml
 s = json.load(open(sys.argv[1]))

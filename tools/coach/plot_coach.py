@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The paper's Fig. 4(b) and Fig. 5 from the coach's CSV (matplotlib, the project's one
 plotting stack: tools/report/dtr_plots.py).
 
