@@ -8,5 +8,5 @@ if(TARGET dtr_sim_drives)  # the emulated drive is the SDO server
     LABELS canopen TIMEOUT 60)
 endif()
 dtr_add_test(canopen_python_can_wire SOURCES python_can_wire_test.cpp
-  DEPS dtr::canopen dtr::testing Threads::Threads LABELS canopen TIMEOUT 60)
+  DEPS dtr::canopen dtr::testing nlohmann_json::nlohmann_json Threads::Threads LABELS canopen TIMEOUT 60)
 dtr_add_test(canopen_socketcan SOURCES socketcan_test.cpp DEPS dtr::canopen LABELS canopen TIMEOUT 60)

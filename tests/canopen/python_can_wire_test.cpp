@@ -13,6 +13,8 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "dtr/canopen/bus_error.hpp"
 #include "dtr/canopen/python_can_codec.hpp"
 #include "dtr/canopen/udp_multicast_transport.hpp"
@@ -298,10 +300,15 @@ TEST(UdpBus, FramesBothWaysWithPythonCan) {
   peer.join();
   ASSERT_TRUE(got) << "no frame from python-can";
   EXPECT_EQ(from_python, CanFrame::make(0x123, {0xDE, 0xAD, 0xBE, 0xEF, 0x01, 0x02, 0x03, 0x04}));
-  EXPECT_NE(python_out.find("\"id\": 801"), std::string::npos) << python_out;  // 0x321
-  EXPECT_NE(python_out.find("\"extended\": false"), std::string::npos) << python_out;
-  EXPECT_NE(python_out.find("\"dlc\": 3"), std::string::npos) << python_out;
-  EXPECT_NE(python_out.find("\"data\": \"112233\""), std::string::npos) << python_out;
+  // What python-can received, as the peer printed it (one JSON object).
+  const nlohmann::json j = nlohmann::json::parse(python_out, nullptr, false);
+  ASSERT_TRUE(j.is_object()) << python_out;
+  EXPECT_EQ(j.value("id", -1), 0x321) << python_out;
+  EXPECT_EQ(j.value("extended", true), false) << python_out;
+  EXPECT_EQ(j.value("remote", true), false) << python_out;
+  EXPECT_EQ(j.value("error", true), false) << python_out;
+  EXPECT_EQ(j.value("dlc", -1), 3) << python_out;
+  EXPECT_EQ(j.value("data", std::string()), "112233") << python_out;
 }
 
 }  // namespace
