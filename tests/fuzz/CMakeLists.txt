@@ -36,9 +36,9 @@ add_custom_command(
   VERBATIM)
 set(_idl_sources ${_c}/monitor/src/idl_model.cpp ${_c}/monitor/src/cdr_decoder.cpp
                  ${_c}/monitor/src/value.cpp)
-dtr_add_fuzzer(idl SOURCES ${_idl_sources} INCLUDE ${_c}/monitor/include)
+dtr_add_fuzzer(idl SOURCES ${_idl_sources} INCLUDE ${_c}/monitor/include DEPS nlohmann_json::nlohmann_json)
 dtr_add_fuzzer(cdr SOURCES ${_idl_sources} ${_idl_text} INCLUDE ${_c}/monitor/include
-               DEPS dtr::common)
+               DEPS dtr::common nlohmann_json::nlohmann_json)
 
 # The configuration loaders: each component's loader source (not its whole core library).
 dtr_add_fuzzer(config
