@@ -32,3 +32,6 @@ add_dependencies(test_coach_run dtr-coach)
 dtr_add_test(coach_kill SOURCES coach_kill_test.cpp DEPS dtr::coach_store dtr::common SQLite::SQLite3
   LABELS coach coach_crash dds TIMEOUT 240)
 add_dependencies(test_coach_kill dtr-coach)
+# Fig. 4(b) and Fig. 5: tools/coach/reproduce.sh (dtr-coach CSV, matplotlib PNG, docs/paper-map.md).
+add_test(NAME coach_figures COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/figures_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(coach_figures PROPERTIES LABELS "coach" TIMEOUT 120)
