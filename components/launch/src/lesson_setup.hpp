@@ -132,8 +132,8 @@ struct LessonPaths {
   fs::path root, bin, config, out, students, deploy, scenario, admittance_config;
 };
 
-// Checks the options, creates the run folder (fresh), writes the lesson plan and the
-// controller's configuration; throws ConfigError naming the option.
+// Checks the options, creates the run folder (fresh), writes the lesson plan (the controller
+// runs the shipped config/admittance.yaml); throws ConfigError naming the option.
 inline LessonPaths prepare_lesson(const LessonOptions& o) {
   LessonPaths p;
   p.root = project_root();
