@@ -3,6 +3,7 @@
 // test compares what a tool printed with what it decoded (object members stay in text
 // order; integers keep their sign: unsigned when nlohmann reads them so, real with a
 // fraction or exponent). Link dtr::testing_json.
+#include <cstdint>
 #include <string>
 #include <string_view>
 
