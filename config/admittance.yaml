@@ -38,7 +38,8 @@ gain_rate:                 # a new gain moves toward its target at most this fas
   kf_per_s: 1.0            # 1/s
 
 safety:
-  wrench_timeout_s: 0.05        # stale dtr/ft/wrench (50 samples missed): stop (STOP_STALE_INPUT)
+  wrench_timeout_s: 0.02        # stale dtr/ft/wrench (20 samples missed): stop (STOP_STALE_INPUT); at most
+                                # the servo's command deadline (docs/admittance.md "The wrench deadline")
   joint_state_timeout_s: 0.1    # stale dtr/joints/state (25 cycles missed): stop (STOP_STALE_INPUT)
   hard_limit_factor: 1.25       # |Fi| > 1.25 x the range end: stop (STOP_FORCE_LIMIT)
   hard_limit_hold_s: 0.01       #   ... held this long

@@ -6,7 +6,8 @@ sensor:
   rate_hz: 1000                # RDT output rate set on the sensor (its web page); filter design rate
   max_records_per_datagram: 1  # real-time stream (command 0x0002): one 36-byte record per datagram
   connect_timeout_s: 5.0       # start-up: the first record must arrive within this, else exit 1
-  stream_timeout_s: 0.05       # a running stream silent this long is a fault (50 records)
+  stream_timeout_s: 0.02       # a running stream silent this long is a fault (20 records); at most the
+                               # servo's command deadline (docs/ft_sensor.md "Decisions")
   restart_interval_s: 0.1      # while silent: resend the start command (and a faulted wrench)
 
 calibration:

@@ -6,5 +6,5 @@ pkg_check_modules(DTR_LZ4 REQUIRED IMPORTED_TARGET liblz4)
 find_package(ZLIB REQUIRED)  # CRC-32 (crc32.cpp)
 
 dtr_add_library(mcap
-  SOURCES src/crc32.cpp src/compression.cpp src/mcap_writer.cpp src/mcap_reader.cpp
+  SOURCES src/crc32.cpp src/compression.cpp src/mcap_writer.cpp src/mcap_reader.cpp src/recording_set.cpp
   PRIVATE_DEPS PkgConfig::DTR_ZSTD PkgConfig::DTR_LZ4 ZLIB::ZLIB)

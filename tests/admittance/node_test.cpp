@@ -113,7 +113,7 @@ TEST(AdmittanceNode, RunsOverDdsAndStopsSafely) {
   replace("urdf: robot.urdf", "urdf: " + dir + "/robot.urdf");
   replace("figures: figures", "figures: " + dir + "/figures");
   replace("lesson: lesson.yaml", "lesson: " + dir + "/lesson.yaml");
-  replace("wrench_timeout_s: 0.05", "wrench_timeout_s: 0.3");
+  replace("wrench_timeout_s: 0.02", "wrench_timeout_s: 0.3");
   replace("joint_state_timeout_s: 0.1", "joint_state_timeout_s: 0.5");
   const std::string config = ::testing::TempDir() + "/adm_node_config.yaml";
   std::ofstream(config) << text;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "fault_measure.hpp"
 
@@ -74,6 +75,75 @@ TEST(FaultMeasure, MissingSamplesCountsWhatTheLauncherSawAndTheRecordingsGaps) {
   all[truth] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
   EXPECT_EQ(missing_samples(seen, all, 0.0, 4.0, why2), 0) << why2;
   EXPECT_TRUE(why2.empty());
+}
+
+
+// A killed recorder: the first file has 1..4 (the kill at t = 4.5), the restarted recorder's
+// file starts at seq 8 (t = 8). 5..7 were stamped while no recorder ran: not recorded, not
+// lost; the gap 4 -> 8 across the two files is the restart. A sample missing inside a file
+// (10) is lost, and so is one stamped before the kill that never reached the file (the open
+// chunk a crash took: 4 missing from the first file below).
+TEST(FaultMeasure, ARestartedRecordersFilesAreOneRecordingAndItsDowntimeIsNotALoss) {
+  SeqLog seen;
+  const auto truth = std::make_pair(std::string("dtr/sim/truth"), std::string("sim"));
+  for (std::uint64_t s = 1; s <= 12; ++s) seen[truth].emplace_back(static_cast<double>(s), s);
+  std::vector<RecordedSeqs> files(2);
+  files[0][truth] = {1, 2, 3, 4};
+  files[1][truth] = {8, 9, 11, 12};
+  const DownWindows down = recorder_down(4.5, {1.0, 8.0});
+  ASSERT_EQ(down.size(), 1u);
+  EXPECT_DOUBLE_EQ(down[0].first, 4.5);
+  EXPECT_DOUBLE_EQ(down[0].second, 8.0);
+  std::string why;
+  MissingSamples m = missing_samples(seen, files, 0.0, 100.0, down, why);
+  EXPECT_EQ(m.not_recorded, 3);  // 5, 6, 7
+  EXPECT_EQ(m.lost, 1) << why;   // 10
+  EXPECT_NE(why.find("(seq 10)"), std::string::npos) << why;
+  // Only the first file read (as before the set was read): 8..12 lost too.
+  std::string why1;
+  m = missing_samples(seen, std::vector<RecordedSeqs>{files[0]}, 0.0, 100.0, down, why1);
+  EXPECT_EQ(m.lost, 5) << why1;
+  // A recorder that never came back: everything after the kill was not recorded.
+  EXPECT_EQ(recorder_down(4.5, {1.0}).at(0).second, INFINITY);
+  // The open chunk lost by the kill: stamped before it, so lost.
+  files[0][truth] = {1, 2, 3};
+  std::string why2;
+  m = missing_samples(seen, files, 0.0, 100.0, down, why2);
+  EXPECT_EQ(m.lost, 2) << why2;  // 4 and 10
+  // No recorder killed: no down window, everything missing is lost.
+  EXPECT_TRUE(recorder_down(NAN, {1.0, 8.0}).empty());
+  std::string why3;
+  m = missing_samples(seen, files, 0.0, 100.0, recorder_down(NAN, {1.0, 8.0}), why3);
+  EXPECT_EQ(m.lost, 2 + 3);
+  EXPECT_EQ(m.not_recorded, 0);
+}
+
+TEST(FaultMeasure, APracticeIsLostOnlyWhenItsEndIsNeitherScoredNorStoredAsALoss) {
+  EXPECT_EQ(practices_lost(5, 5, 0), 0);
+  EXPECT_EQ(practices_lost(5, 4, 1), 0);  // one end stored as lost (incomplete): not lost
+  EXPECT_EQ(practices_lost(5, 4, 0), 1);  // an end neither scored nor stored
+  EXPECT_EQ(practices_lost(5, 3, 1), 1);
+  EXPECT_EQ(practices_lost(4, 4, 1), 0);  // a loss of an end the launcher did not count
+}
+
+TEST(FaultMeasure, VelocityLoopSettlingOfAFirstOrderLagAfterARamp) {
+  // d = 40 rad/s^2 on a wheel, T = 20 ms: the loop is d T = 0.8 rad/s behind when the ramp
+  // ends and needs T ln(80) below 0.01.
+  EXPECT_NEAR(lag_settling_s(0.02, 40.0, 0.01), 0.02 * std::log(80.0), 1e-12);
+  EXPECT_DOUBLE_EQ(lag_settling_s(0.02, 0.4, 0.01), 0.0);   // d T below the threshold
+  EXPECT_DOUBLE_EQ(lag_settling_s(0.0, 40.0, 0.01), 0.0);
+  // The bound holds for the exact response: simulate the lag through a ramp from 0.25 m/s.
+  const double T = 0.02, A = 4.5, eps = 0.01, v0 = 0.25, dt = 1e-5;
+  double v = v0, t = 0.0, t_below = NAN;
+  while (t < 1.0) {
+    const double r = std::max(0.0, v0 - A * t);
+    v += dt * (r - v) / T;
+    t += dt;
+    if (std::isnan(t_below) && std::fabs(v) < eps) t_below = t;
+  }
+  ASSERT_FALSE(std::isnan(t_below));
+  EXPECT_LE(t_below, v0 / A + lag_settling_s(T, A, eps));
+  EXPECT_GT(t_below, v0 / A + 0.8 * lag_settling_s(T, A, eps));  // and it is not loose
 }
 
 }  // namespace

@@ -2,10 +2,13 @@
 // (channels, QoS metadata, splitting by size and duration, attachments, counts), config.
 #include <gtest/gtest.h>
 
+#include <cerrno>
 #include <fstream>
 
 #include "dtr/common/config.hpp"
 #include "dtr/mcap/mcap_reader.hpp"
+#include "dtr/mcap/mcap_writer.hpp"
+#include "dtr/mcap/recording_set.hpp"
 #include "dtr/record/loss_counter.hpp"
 #include "dtr/record/record_config.hpp"
 #include "dtr/record/recording.hpp"
@@ -147,6 +150,71 @@ TEST(Recording, NumberedNames) {
   EXPECT_EQ(Recording::numbered("a/b.mcap", 2), "a/b_002.mcap");
   EXPECT_EQ(Recording::numbered("a.b/c", 0), "a.b/c_000");
   EXPECT_EQ(Recording::numbered("x.mcap", 12), "x_012.mcap");
+}
+
+// A restarted recorder (supervisor, systemd) gets the same -o: it never truncates what an
+// earlier one wrote, it continues the set under the next free name.
+TEST(Recording, ARestartNeverOverwritesAnEarlierFile) {
+  const std::string dir = testing::temp_dir("rec");
+  const std::uint8_t p[8] = {0, 1, 0, 0, 5, 6, 7, 8};
+  auto record = [&](RecordingOptions o, std::uint32_t n, std::uint64_t t0) {
+    Recording r(o);
+    r.open(t0);
+    for (std::uint32_t i = 0; i < n; ++i) EXPECT_TRUE(r.add(spec("a"), t0 + i, 0, i, p, 8)) << r.error();
+    EXPECT_TRUE(r.close()) << r.error();
+    return r.files();
+  };
+  RecordingOptions o;
+  o.output = dir + "/lesson.mcap";
+  o.writer.compression = mcap::Compression::none;
+  EXPECT_EQ(record(o, 10, 1000), std::vector<std::string>{dir + "/lesson.mcap"});  // the contract: -o FILE
+  EXPECT_EQ(record(o, 20, 2000), std::vector<std::string>{dir + "/lesson_001.mcap"});
+  EXPECT_EQ(record(o, 30, 3000), std::vector<std::string>{dir + "/lesson_002.mcap"});
+  // Each file still holds what its recorder wrote.
+  const std::vector<std::string> set = mcap::recording_set_paths(o.output);
+  ASSERT_EQ(set.size(), 3u);
+  EXPECT_EQ(set[0], dir + "/lesson.mcap");
+  EXPECT_EQ(set[2], dir + "/lesson_002.mcap");
+  std::uint64_t want = 10;
+  for (const auto& f : set) {
+    mcap::McapReader rd;
+    rd.open(f);
+    EXPECT_EQ(rd.read({}).messages, want) << f;
+    want += 10;
+  }
+  // Split recordings (the robot's --split-duration): a restart continues the numbering.
+  RecordingOptions s = o;
+  s.output = dir + "/split.mcap";
+  s.split_bytes = 1500;
+  const auto first = record(s, 200, 10000);
+  ASSERT_GE(first.size(), 2u);
+  EXPECT_EQ(first[0], dir + "/split_000.mcap");
+  const auto second = record(s, 200, 20000);
+  EXPECT_EQ(second[0], mcap::numbered_name(s.output, first.size()));
+  mcap::McapReader rd;
+  rd.open(first[0]);
+  EXPECT_GT(rd.read({}).messages, 0u);  // not truncated by the second recorder
+  EXPECT_EQ(mcap::recording_set_paths(s.output).size(), first.size() + second.size());
+  // A stray file with the next name (another process): skipped, never truncated.
+  { std::ofstream(dir + "/lesson_003.mcap") << "not mine"; }
+  EXPECT_EQ(record(o, 5, 4000), std::vector<std::string>{dir + "/lesson_004.mcap"});
+  EXPECT_EQ(testing::read_file(dir + "/lesson_003.mcap"), "not mine");
+}
+
+TEST(Recording, TheWriterRefusesAnExistingFileWhenExclusive) {
+  const std::string file = testing::temp_dir("rec") + "/x.mcap";
+  { std::ofstream(file) << "keep"; }
+  mcap::WriterOptions wo;
+  wo.exclusive = true;
+  mcap::McapWriter w;
+  try {
+    w.open(file, wo);
+    FAIL() << "opened " << file;
+  } catch (const mcap::McapError& e) {
+    EXPECT_EQ(e.errno_value(), EEXIST);
+    EXPECT_NE(std::string(e.what()).find("the file exists (never overwritten)"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(testing::read_file(file), "keep");
 }
 
 TEST(RecordConfig, TheShippedFileLoadsAndBadValuesAreNamed) {

@@ -56,40 +56,109 @@ inline double time_to_rest(const std::vector<double>& t, const std::vector<bool>
   return NAN;
 }
 
-// Samples stamped in [t_from, t_to] that the recording lacks: per topic and writer, those the
-// launcher received plus those inside the recording's own sequence gaps (a sequence going back
-// is a restarted writer, not a gap), minus those recorded. `why` gets one entry per writer
-// with losses (the first five sequence numbers).
-inline long missing_samples(const SeqLog& seen, const RecordedSeqs& recorded, double t_from, double t_to,
-                            std::string& why) {
+// What a recording lacks: `lost` were stamped while a recorder ran (the recording should
+// have them: a recorder that drops or overwrites samples, or a crash that loses what it had
+// received), `not_recorded` were stamped while no recorder ran (between a killed recorder and
+// its restart: nobody could record them; reported, not a loss of the recording).
+struct MissingSamples {
+  long lost = 0;
+  long not_recorded = 0;
+};
+// [from, to) in the observer's clock (s): no recorder ran.
+using DownWindows = std::vector<std::pair<double, double>>;
+
+// Samples stamped in [t_from, t_to] that the recording (one entry per file of its set, in
+// order: dtr/mcap/recording_set.hpp) lacks: per topic and writer, those the launcher received
+// plus those inside a file's own sequence gaps (a sequence going back is a restarted writer,
+// not a gap; a gap across two files is the recorder's restart, covered by what the launcher
+// received), minus those recorded in any file. A sample the launcher received stamped inside
+// a down window counts as not recorded. `why` gets one entry per writer with losses (the first
+// five sequence numbers).
+inline MissingSamples missing_samples(const SeqLog& seen, const std::vector<RecordedSeqs>& files, double t_from,
+                                      double t_to, const DownWindows& down, std::string& why) {
   using Key = std::pair<std::string, std::string>;
   std::set<Key> keys;
   for (const auto& kv : seen) keys.insert(kv.first);
-  for (const auto& kv : recorded) keys.insert(kv.first);
-  long lost = 0;
+  for (const auto& f : files)
+    for (const auto& kv : f) keys.insert(kv.first);
+  auto is_down = [&](double t) {
+    for (const auto& [a, b] : down)
+      if (t >= a && t < b) return true;
+    return false;
+  };
+  MissingSamples m;
   for (const Key& k : keys) {
-    std::set<std::uint64_t> expected, have;
+    std::set<std::uint64_t> expected, have, down_seqs;
     if (auto it = seen.find(k); it != seen.end())
       for (const auto& [t, seq] : it->second)
-        if (t >= t_from && t <= t_to) expected.insert(seq);
-    if (auto it = recorded.find(k); it != recorded.end()) {
-      const auto& v = it->second;
-      for (std::size_t i = 0; i < v.size(); ++i) {
-        have.insert(v[i]);
-        if (i > 0 && v[i] > v[i - 1] + 1 && v[i] - v[i - 1] < 100000)
-          for (std::uint64_t s = v[i - 1] + 1; s < v[i]; ++s) expected.insert(s);
+        if (t >= t_from && t <= t_to) {
+          expected.insert(seq);
+          if (is_down(t)) down_seqs.insert(seq);
+        }
+    for (const auto& f : files) {
+      if (auto it = f.find(k); it != f.end()) {
+        const auto& v = it->second;
+        for (std::size_t i = 0; i < v.size(); ++i) {
+          have.insert(v[i]);
+          if (i > 0 && v[i] > v[i - 1] + 1 && v[i] - v[i - 1] < 100000)
+            for (std::uint64_t s = v[i - 1] + 1; s < v[i]; ++s) expected.insert(s);
+        }
       }
     }
     long here = 0;
     std::string which;
-    for (std::uint64_t s : expected)
-      if (have.count(s) == 0 && ++here <= 5) which += (which.empty() ? "" : " ") + std::to_string(s);
+    for (std::uint64_t s : expected) {
+      if (have.count(s) != 0) continue;
+      if (down_seqs.count(s) != 0) {
+        ++m.not_recorded;
+        continue;
+      }
+      if (++here <= 5) which += (which.empty() ? "" : " ") + std::to_string(s);
+    }
     if (here > 0)
       why += (why.empty() ? "lost: " : ", ") + k.first + " from " + k.second + " " + std::to_string(here) +
              " (seq " + which + (here > 5 ? " ..." : "") + ")";
-    lost += here;
+    m.lost += here;
   }
-  return lost;
+  return m;
+}
+
+// One file, no down window (as before recorder restarts were told apart).
+inline long missing_samples(const SeqLog& seen, const RecordedSeqs& recorded, double t_from, double t_to,
+                            std::string& why) {
+  return missing_samples(seen, std::vector<RecordedSeqs>{recorded}, t_from, t_to, DownWindows{}, why).lost;
+}
+
+// When no recorder ran, from the recorder's kill at t_kill (NaN: it was not killed) to the
+// first sample stamped in a later file of the set (first_stamp[i]: the earliest stamp of
+// file i; NaN for an empty file); to +inf when no later file has one.
+inline DownWindows recorder_down(double t_kill, const std::vector<double>& first_stamp) {
+  DownWindows d;
+  if (std::isnan(t_kill)) return d;
+  double until = INFINITY;
+  for (double t : first_stamp)
+    if (!std::isnan(t) && t > t_kill && t < until) until = t;
+  d.emplace_back(t_kill, until);
+  return d;
+}
+
+// Practices the coach lost: figure ends seen on DDS that are neither a practice nor a figure
+// loss it recorded (an end it received and did not store). A recorded loss (e.g.
+// "incomplete": the coach was down for part of the figure and never received its couple
+// states) is stored exactly once with its reason (issue 15 item 5) and counted apart.
+inline long practices_lost(long figure_ends, long practices, long recorded_losses) noexcept {
+  const long d = figure_ends - practices - recorded_losses;
+  return d > 0 ? d : 0;
+}
+
+// Settling of a first-order velocity loop (time constant T, s) whose reference falls at most
+// A (units/s^2): its tracking error |r - v| stays <= A T (from a start tracking no faster
+// reference), so when the reference reaches zero |v| <= A T, and it is below eps
+// T ln(A T / eps) later. 0 when A T <= eps.
+inline double lag_settling_s(double time_constant_s, double max_ref_rate, double eps) noexcept {
+  const double residual = max_ref_rate * time_constant_s;
+  if (!(time_constant_s > 0.0) || !(residual > eps)) return 0.0;
+  return time_constant_s * std::log(residual / eps);
 }
 
 }  // namespace measure

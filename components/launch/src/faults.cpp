@@ -32,9 +32,11 @@
 #include "dtr/common/config.hpp"
 #include "dtr/common/identity.hpp"
 #include "dtr/common/message_validation.hpp"
+#include "dtr/common/robot_model.hpp"
 #include "dtr/launch/deployment.hpp"
 #include "dtr/launch/supervisor.hpp"
 #include "dtr/mcap/mcap_reader.hpp"
+#include "dtr/mcap/recording_set.hpp"
 #include "dtr/tools/sample_header.hpp"
 #include "fault_measure.hpp"
 #include "faults.hpp"
@@ -121,7 +123,43 @@ struct Budgets {
   double cycle_s = 0.0;
   std::array<double, 7> quick_stop_deceleration{};
   std::string decel_source;
+  // The drives' velocity loops after the ramp (docs/fault-matrix.md "Budgets"): the largest
+  // lag_settling_s over the axes the rest test looks at (base vx, vy, wz; q1..q4).
+  double settle_s = 0.0;
+  std::string settle_source;
 };
+
+std::string fmt(const char* f, double v);
+
+// The settling term: the velocity loops' time constants of the robot's drives
+// (config/sim.yaml physics.drive_time_constant_s: the loop the simulated robot moves with),
+// the quick-stop decelerations d_i, and for the base the omni kinematics of config/robot.urdf
+// (wheels_to_base: the base's reference falls at most sum_j |W_aj| d_j on axis a).
+void add_settling(Budgets& b, const fs::path& config) {
+  const ConfigNode sim = ConfigNode::load_file((config / "sim.yaml").string());
+  const std::vector<double> tc = sim.child("physics").get_list<double>("drive_time_constant_s", 7);
+  const RobotModel model = RobotModel::load((config / "robot.urdf").string());
+  const Eigen::Matrix3d& w = model.wheels_to_base();
+  const double t_base = std::max({tc[0], tc[1], tc[2]});  // the physics uses their mean
+  std::string worst;
+  auto take = [&](const char* axis, double t, double a, double eps) {
+    const double s = measure::lag_settling_s(t, a, eps);
+    if (s > b.settle_s) {
+      b.settle_s = s;
+      worst = std::string(axis) + ": T " + fmt("%.0f", 1e3 * t) + " ms, reference falling at most " + fmt("%.3g", a);
+    }
+  };
+  static const char* const base_axis[] = {"vx", "vy", "wz"};
+  for (int a = 0; a < 3; ++a) {
+    double rate = 0.0;
+    for (int j = 0; j < 3; ++j) rate += std::fabs(w(a, j)) * b.quick_stop_deceleration[static_cast<std::size_t>(j)];
+    take(base_axis[a], t_base, rate, a < 2 ? measure::kRestLinear : measure::kRestAngular);
+  }
+  static const char* const joint[] = {"q1", "q2", "q3", "q4"};
+  for (std::size_t i = 3; i < 7; ++i)
+    take(joint[i - 3], tc[i], b.quick_stop_deceleration[i], i == 3 ? measure::kRestLinear : measure::kRestAngular);
+  b.settle_source = sim.source() + " physics.drive_time_constant_s; worst " + worst;
+}
 
 // The servo's command deadline and cycle from config/joint_servo.yaml; the quick-stop
 // deceleration per axis from joint_servo.yaml (axes[].quick_stop_deceleration, 0x6085) when it
@@ -145,6 +183,7 @@ Budgets load_budgets(const fs::path& config) {
   }
   if (all) {
     b.decel_source = servo.source() + " (axes[].quick_stop_deceleration)";
+    add_settling(b, config);
     return b;
   }
   const ConfigNode drives = ConfigNode::load_file((config / "sim_drives.yaml").string());
@@ -159,6 +198,7 @@ Budgets load_budgets(const fs::path& config) {
   }
   b.decel_source = drives.source() + " (the emulated drives' quick_stop_deceleration; " + servo.source() +
                    " has none)";
+  add_settling(b, config);
   return b;
 }
 
@@ -192,13 +232,44 @@ struct Row {
   std::string stop_source;
   int resumed = 0;
   long practices_lost = -1;     // -1: not measured
+  long figure_losses = 0;       // figure ends the coach stored as losses (with a reason)
+  std::string loss_reasons;
   long samples_lost = -1;
+  long samples_not_recorded = 0;  // stamped while no recorder ran (killed, not yet restarted)
+  std::size_t recording_files = 0;
   unsigned figure_ends = 0, practices = 0, resets = 0, restarts = 0;
   double speed_at_fault = 0.0;  // base speed at the injection (m/s)
   std::vector<std::string> failures;
   std::string did;              // what the robot did (printed)
   std::string note;
 };
+
+// The figure ends the coach stored as losses (table figure_losses), with their reasons.
+long count_figure_losses(const fs::path& db, std::string& reasons, std::string& why) {
+  sqlite3* h = nullptr;
+  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    why = db.string() + ": " + (h ? sqlite3_errmsg(h) : "cannot open");
+    if (h) sqlite3_close(h);
+    return -1;
+  }
+  sqlite3_stmt* st = nullptr;
+  long n = 0;
+  if (sqlite3_prepare_v2(h, "SELECT figure_index, reason FROM figure_losses ORDER BY stamp_ns", -1, &st, nullptr) ==
+      SQLITE_OK) {
+    while (sqlite3_step(st) == SQLITE_ROW) {
+      ++n;
+      const unsigned char* r = sqlite3_column_text(st, 1);
+      reasons += (reasons.empty() ? "" : "; ") + std::string("figure ") + std::to_string(sqlite3_column_int64(st, 0)) +
+                 ": " + (r ? reinterpret_cast<const char*>(r) : "?");
+    }
+  } else {
+    why = db.string() + ": " + sqlite3_errmsg(h);
+    n = -1;
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(h);
+  return n;
+}
 
 long count_practices(const fs::path& db, std::string& why) {
   sqlite3* h = nullptr;
@@ -221,39 +292,50 @@ long count_practices(const fs::path& db, std::string& why) {
 }
 
 // Samples the recording lacks, in [t_from, t_to] (header stamps, observer clock): per topic
-// and writer, those the launcher received plus those inside the recording's own sequence gaps,
-// minus those recorded. -1 when there is no recording.
-long count_samples_lost(const fs::path& mcap_file, const SeqLog& seen, std::int64_t t0_ns, double t_from,
-                        double t_to, std::string& why) {
-  std::error_code ec;
-  if (!fs::exists(mcap_file, ec)) {
+// and writer, those the launcher received plus those inside a file's own sequence gaps, minus
+// those recorded in any file of the recording's set (lesson.mcap, then lesson_NNN.mcap of a
+// restarted recorder: dtr/mcap/recording_set.hpp). From a recorder's kill at t_kill (NaN:
+// not killed) to the first sample of its restart's file, not recorded (nobody ran). lost -1
+// when there is no recording.
+measure::MissingSamples count_samples_lost(const fs::path& mcap_file, const SeqLog& seen, std::int64_t t0_ns,
+                                           double t_from, double t_to, double t_kill, std::size_t& files_read,
+                                           std::string& why) {
+  const std::vector<std::string> set = mcap::recording_set_paths(mcap_file.string());
+  files_read = set.size();
+  if (set.empty()) {
     why = mcap_file.string() + " missing (dtr-record not built or it did not start)";
-    return -1;
+    return {-1, 0};
   }
   std::set<std::string> topics;
   for (const auto& [k, v] : seen) topics.insert(k.first);
-  RecordedSeqs recorded;  // in file order, within the window
-  try {
-    mcap::McapReader r;
-    r.open(mcap_file.string());
-    mcap::ReadOptions opt;
-    const mcap::ReadReport rep = r.read(
-        [&](const mcap::MessageView& m) {
-          if (m.channel == nullptr || topics.count(m.channel->topic) == 0) return true;
-          tools::SampleHeaderView h;
-          if (!tools::read_sample_header(m.data, m.size, h)) return true;
-          const double t = static_cast<double>(h.stamp_ns - t0_ns) * 1e-9;  // as the observer's t()
-          if (t < t_from || t > t_to) return true;
-          recorded[{m.channel->topic, std::string(h.source)}].push_back(h.seq);
-          return true;
-        },
-        opt);
-    if (!rep.ok()) why = "recording: " + (rep.problem.empty() ? std::string("incomplete") : rep.problem);
-  } catch (const std::exception& e) {
-    why = std::string("recording: ") + e.what();
-    return -1;
+  std::vector<RecordedSeqs> recorded(set.size());  // per file, in file order, within the window
+  std::vector<double> first_stamp(set.size(), NAN);
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    try {
+      mcap::McapReader r;
+      r.open(set[i]);
+      mcap::ReadOptions opt;
+      const mcap::ReadReport rep = r.read(
+          [&](const mcap::MessageView& m) {
+            if (m.channel == nullptr || topics.count(m.channel->topic) == 0) return true;
+            tools::SampleHeaderView h;
+            if (!tools::read_sample_header(m.data, m.size, h)) return true;
+            const double t = static_cast<double>(h.stamp_ns - t0_ns) * 1e-9;  // as the observer's t()
+            if (std::isnan(first_stamp[i]) || t < first_stamp[i]) first_stamp[i] = t;
+            if (t < t_from || t > t_to) return true;
+            recorded[i][{m.channel->topic, std::string(h.source)}].push_back(h.seq);
+            return true;
+          },
+          opt);
+      if (!rep.ok())
+        why += std::string(why.empty() ? "" : "; ") + "recording " + set[i] + ": " +
+               (rep.problem.empty() ? std::string("incomplete") : rep.problem);
+    } catch (const std::exception& e) {
+      why += std::string(why.empty() ? "" : "; ") + "recording " + set[i] + ": " + e.what();
+      return {-1, 0};
+    }
   }
-  return measure::missing_samples(seen, recorded, t_from, t_to, why);
+  return measure::missing_samples(seen, recorded, t_from, t_to, measure::recorder_down(t_kill, first_stamp), why);
 }
 
 // The restart policies of the robot (deploy/robot.yaml) for the processes of the same name.
@@ -565,7 +647,7 @@ Row run_fault(const FaultSpec& f, const FaultsOptions& fo, const Budgets& budget
     double vmax_over_decel = 0.0;
     for (std::size_t i = 0; i < 7; ++i)
       vmax_over_decel = std::max(vmax_over_decel, std::fabs(v_inject[i]) / budgets.quick_stop_deceleration[i]);
-    row.rest_budget_ms = 1e3 * (budgets.command_timeout_s + budgets.cycle_s + vmax_over_decel);
+    row.rest_budget_ms = 1e3 * (budgets.command_timeout_s + budgets.cycle_s + vmax_over_decel + budgets.settle_s);
     const double window_end = !std::isnan(t_first_reset) ? t_first_reset
                               : row.stopped             ? stops_until
                                                         : t_inject + std::max(f.duration_s, 2.0) + 3.0;
@@ -597,16 +679,24 @@ Row run_fault(const FaultSpec& f, const FaultsOptions& fo, const Budgets& budget
   std::string why;
   row.practices = 0;
   const long stored = count_practices(paths.students / "students.db", why);
-  if (stored >= 0) {
+  std::string loss_reasons;
+  const long recorded_losses = stored >= 0 ? count_figure_losses(paths.students / "students.db", loss_reasons, why) : -1;
+  if (stored >= 0 && recorded_losses >= 0) {
     row.practices = static_cast<unsigned>(stored);
-    row.practices_lost = std::max<long>(0, static_cast<long>(row.figure_ends) - stored);
+    row.figure_losses = recorded_losses;
+    row.loss_reasons = loss_reasons;
+    row.practices_lost = measure::practices_lost(static_cast<long>(row.figure_ends), stored, recorded_losses);
   } else {
     row.note += why + "; ";
   }
   why.clear();
-  row.samples_lost =
+  const bool recorder_killed = row.injected && f.how == Inject::kill && have_target && std::string(f.target) == "record";
+  const measure::MissingSamples ms =
       count_samples_lost(paths.out / "lesson.mcap", observer.received(), observer.origin_ns(),
-                         std::isnan(t_lesson0) ? 0.0 : t_lesson0, t_lesson_end, why);
+                         std::isnan(t_lesson0) ? 0.0 : t_lesson0, t_lesson_end, recorder_killed ? t_inject : NAN,
+                         row.recording_files, why);
+  row.samples_lost = ms.lost;
+  row.samples_not_recorded = ms.not_recorded;
   if (!why.empty()) row.note += why + "; ";
 
   // ---- the budget ----
@@ -638,6 +728,14 @@ Row run_fault(const FaultSpec& f, const FaultsOptions& fo, const Budgets& budget
   if (row.resets > 0) row.did += "; " + std::to_string(row.resets) + " reset(s)";
   row.did += "; " + std::to_string(row.figure_ends) + " figure ends, " + std::to_string(row.practices) +
              " practices stored";
+  if (row.figure_losses > 0)
+    row.did += ", " + std::to_string(row.figure_losses) + " figure end(s) stored as not scored, not counted lost (" +
+               row.loss_reasons + ")";
+  if (row.recording_files > 1) row.did += "; the recording is " + std::to_string(row.recording_files) + " files";
+  if (row.samples_not_recorded > 0)
+    row.did += "; " + std::to_string(row.samples_not_recorded) +
+               " sample(s) stamped while no recorder ran (from the kill to the restarted recorder's first sample), "
+               "not counted lost";
   if (!ended_ok) row.did += "; lesson did not end (" + sup.stop_reason() + ", status " + std::to_string(rc) + ")";
   matrix_log << f.name << ": " << row.did << "\n";
   return row;
@@ -671,9 +769,11 @@ int faults(const FaultsOptions& fo) {
   std::ofstream matrix_log(top / "faults.log");
   std::printf("fault matrix: %zu fault(s), %u figures each (the fault in figure %u at its peak speed), out %s\n",
               chosen.size(), fo.figures, fo.fault_figure, top.c_str());
-  std::printf("budgets: rest <= %.0f ms (command deadline) + %.0f ms (servo cycle) + max |v_i| / d_i (d_i from %s); "
+  std::printf("budgets: rest <= %.0f ms (command deadline) + %.0f ms (servo cycle) + max |v_i| / d_i (d_i from %s) "
+              "+ %.1f ms (velocity-loop settling below the rest thresholds: %s); "
               "|Fi| within 1.25 x IV-A: x [%.1f, %.1f] N, y [%.1f, %.1f] N, phi [%.1f, %.1f] N m; nothing lost\n",
               1e3 * budgets.command_timeout_s, 1e3 * budgets.cycle_s, budgets.decel_source.c_str(),
+              1e3 * budgets.settle_s, budgets.settle_source.c_str(),
               kForceFactor * kFdMin[0], kForceFactor * kFdMax[0], kForceFactor * kFdMin[1], kForceFactor * kFdMax[1],
               kForceFactor * kFdMin[2], kForceFactor * kFdMax[2]);
   std::fflush(stdout);

@@ -19,8 +19,13 @@ McapWriter::~McapWriter() {
 
 void McapWriter::open(const std::string& path, const WriterOptions& options) {
   if (is_open()) throw McapError(path_ + ": writer already open");
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw McapError(path + ": cannot create: " + std::strerror(errno));
+  const int flags = O_WRONLY | O_CREAT | O_CLOEXEC | (options.exclusive ? O_EXCL : O_TRUNC);
+  const int fd = ::open(path.c_str(), flags, 0644);
+  if (fd < 0) {
+    const int err = errno;
+    if (err == EEXIST) throw McapError(path + ": cannot create: the file exists (never overwritten)", err);
+    throw McapError(path + ": cannot create: " + std::strerror(err), err);
+  }
   fd_ = fd;
   path_ = path;
   options_ = options;

@@ -124,6 +124,12 @@ class RecordNode : public Component {
   void activate() override {
     participant_ = std::make_unique<tools::ToolParticipant>(o_.common.dds(identity::kRecorder));
     recording_->open(static_cast<std::uint64_t>(wall_time_ns()));
+    if (recording_->resumed_set()) {
+      spdlog::warn("{}: files of this recording exist (a restarted recorder?): recording into {}; "
+                   "nothing is overwritten (dtr-replay {} reads the whole set)",
+                   o_.output.empty() ? recording_->files().front() : o_.output, recording_->files().front(),
+                   o_.output.empty() ? recording_->files().front() : o_.output);
+    }
     for (const TypeInfo& t : TypeRegistry::instance().types()) {
       if (filter_.accepts(t.topic.name)) subscribe(t.topic.name, t, nullptr);
     }

@@ -1,8 +1,12 @@
 #include "dtr/record/recording.hpp"
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <system_error>
+
+#include "dtr/mcap/recording_set.hpp"
 
 namespace dtr::record {
 
@@ -11,12 +15,7 @@ Recording::Recording(RecordingOptions options) : options_(std::move(options)) {}
 Recording::~Recording() { close(); }
 
 std::string Recording::numbered(const std::string& output, std::size_t index) {
-  char n[16];
-  std::snprintf(n, sizeof n, "_%03zu", index);
-  const std::size_t slash = output.find_last_of('/');
-  const std::size_t dot = output.find_last_of('.');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return output + n;
-  return output.substr(0, dot) + n + output.substr(dot);
+  return mcap::numbered_name(output, index);
 }
 
 void Recording::open(std::uint64_t now_ns) {
@@ -28,17 +27,39 @@ void Recording::open(std::uint64_t now_ns) {
     std::filesystem::create_directories(dir, ec);
     if (ec) throw mcap::McapError(options_.output + ": cannot create the folder " + dir.string() + ": " + ec.message());
   }
+  // A recorder restarted with the same output (a supervisor, systemd) continues the set
+  // under new names: nothing it or an earlier recorder wrote is ever truncated.
+  const bool split = options_.split_bytes > 0 || options_.split_duration_ns > 0;
+  const std::vector<mcap::RecordingSetFile> set = mcap::recording_set(options_.output);
+  long highest = -1;
+  for (const auto& f : set) highest = std::max(highest, f.index);
+  resumed_set_ = !set.empty();
+  plain_first_ = !split && set.empty();
+  next_index_ = static_cast<std::size_t>(highest + 1);
+  if (!split && next_index_ == 0) next_index_ = 1;  // output_001 follows output
   if (!open_next(now_ns)) throw mcap::McapError(error_);
 }
 
 bool Recording::open_next(std::uint64_t now_ns) {
-  const bool split = options_.split_bytes > 0 || options_.split_duration_ns > 0;
-  const std::string path = split ? numbered(options_.output, files_.size()) : options_.output;
-  try {
-    writer_.open(path, options_.writer);
-  } catch (const mcap::McapError& e) {
-    error_ = e.what();
-    return false;
+  mcap::WriterOptions wo = options_.writer;
+  wo.exclusive = true;  // O_EXCL: a file that appeared meanwhile is skipped, never truncated
+  std::string path;
+  for (int attempt = 0;; ++attempt) {
+    const bool plain = plain_first_ && files_.empty() && attempt == 0;
+    path = plain ? options_.output : numbered(options_.output, next_index_);
+    try {
+      writer_.open(path, wo);
+      if (!plain) ++next_index_;
+      break;
+    } catch (const mcap::McapError& e) {
+      if (e.errno_value() == EEXIST && attempt < 1000) {
+        if (!plain) ++next_index_;
+        resumed_set_ = true;
+        continue;
+      }
+      error_ = e.what();
+      return false;
+    }
   }
   files_.push_back(path);
   channels_.clear();

@@ -51,7 +51,7 @@ struct GainRateConfig {
 };
 
 struct SafetyConfig {
-  double wrench_timeout_s = 0.05;       // older wrench = stale input: stop
+  double wrench_timeout_s = 0.02;       // older wrench = stale input: stop
   double joint_state_timeout_s = 0.1;   // older joint state = stale input: stop
   double hard_limit_factor = 1.25;      // |Fi| over factor x range end = stop request
   double hard_limit_hold_s = 0.01;      // ... for at least this long

@@ -25,7 +25,7 @@ struct FtSensorConfig {
   double rate_hz = 1000.0;               // RDT output rate configured on the sensor
   unsigned max_records_per_datagram = 1; // 1 for the real-time stream (command 0x0002)
   double connect_timeout_s = 5.0;        // start-up: first record within this, else exit 1
-  double stream_timeout_s = 0.05;        // a running stream silent this long is a fault
+  double stream_timeout_s = 0.02;        // a running stream silent this long is a fault
   double restart_interval_s = 0.1;       // while silent: resend the start command this often
 
   // calibration: counts per unit from the configuration, or READCALINFO over TCP

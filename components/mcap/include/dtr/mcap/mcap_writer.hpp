@@ -29,6 +29,7 @@ struct WriterOptions {
   bool sync_chunks = false;                  // fdatasync after each chunk (power loss)
   std::string profile;                       // Header.profile ("" = none)
   std::string library = "dtr-mcap 0.1";      // Header.library
+  bool exclusive = false;                    // open() refuses an existing file (O_EXCL: never truncates)
 };
 
 class McapWriter {
@@ -38,7 +39,8 @@ class McapWriter {
   McapWriter(const McapWriter&) = delete;
   McapWriter& operator=(const McapWriter&) = delete;
 
-  // Creates (truncates) `path` and writes the magic and the Header. Throws McapError.
+  // Creates (truncates; with options.exclusive refuses an existing file, McapError with
+  // errno_value() == EEXIST) `path` and writes the magic and the Header. Throws McapError.
   void open(const std::string& path, const WriterOptions& options);
   bool is_open() const noexcept { return fd_ >= 0; }
 

@@ -42,6 +42,11 @@ const char* opcode_name(std::uint8_t op) noexcept;
 class McapError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  McapError(const std::string& what, int errno_value) : std::runtime_error(what), errno_(errno_value) {}
+  int errno_value() const noexcept { return errno_; }  // 0 when not from a system call
+
+ private:
+  int errno_ = 0;
 };
 
 using StringMap = std::map<std::string, std::string>;

@@ -40,7 +40,10 @@ class Recording {
   explicit Recording(RecordingOptions options);
   ~Recording();
 
-  // Opens the first file. Throws mcap::McapError.
+  // Opens the first file. Never opens an existing file (a restarted recorder with the same
+  // output): unsplit, `output` if it does not exist, else the next numbered name after
+  // every numbered file of the set (output_001 at the least); split, numbered from 000 or
+  // from after the set's highest number (mcap/recording_set.hpp). Throws mcap::McapError.
   void open(std::uint64_t now_ns);
   // Records one sample; splits first when the current file is full or old. Returns false
   // on an I/O error (error() says what).
@@ -60,6 +63,8 @@ class Recording {
 
   // "run/lesson.mcap" -> "run/lesson_003.mcap" (split files are numbered from 000).
   static std::string numbered(const std::string& output, std::size_t index);
+  // True when open() found files of its set and recorded under a new name.
+  bool resumed_set() const noexcept { return resumed_set_; }
 
  private:
   bool open_next(std::uint64_t now_ns);
@@ -71,6 +76,9 @@ class Recording {
   std::map<std::string, std::uint16_t> channels_;   // topic -> id in the current file
   std::map<std::string, std::uint64_t> topic_file_; // per-topic counts, current file
   std::map<std::string, std::uint64_t> topic_total_;
+  std::size_t next_index_ = 0;   // number of the next numbered file
+  bool plain_first_ = false;     // the first file is `output` itself (unsplit, new set)
+  bool resumed_set_ = false;
   std::uint64_t file_start_ns_ = 0;
   bool file_has_message_ = false;
   std::uint64_t messages_ = 0;
