@@ -58,6 +58,21 @@ TEST(AdmittanceConfig, DefaultsAreThePapersValues) {
   EXPECT_GT(core->md()[kPhi], 0.0);
 }
 
+// Issue 15 (docs/admittance.md "The wrench deadline"): a silent F/T sensor must stop the robot
+// within the servo's command deadline, the detection part of every stop's budget
+// (docs/fault-matrix.md); the shipped deadlines of the controller and of dtr-ft-sensor say so,
+// and leave at least 10 samples so that one late datagram does not stop a lesson.
+TEST(AdmittanceConfig, TheShippedWrenchDeadlinesAreWithinTheServosCommandDeadline) {
+  const std::string dir = DTR_CONFIG_DIR;
+  const AdmittanceConfig c = AdmittanceConfig::load_file(dir + "/admittance.yaml");
+  const double command = dtr::ConfigNode::load_file(dir + "/joint_servo.yaml").child("commands").get<double>("timeout_s");
+  EXPECT_LE(c.safety.wrench_timeout_s, command);
+  EXPECT_GE(c.safety.wrench_timeout_s * c.rate_hz, 10.0);
+  const dtr::ConfigNode ft = dtr::ConfigNode::load_file(dir + "/ft_sensor.yaml").child("sensor");
+  EXPECT_LE(ft.get<double>("stream_timeout_s"), command);
+  EXPECT_GE(ft.get<double>("stream_timeout_s") * ft.get<double>("rate_hz"), 10.0);
+}
+
 TEST(AdmittanceConfig, StrictKeysAndRanges) {
   const std::string dir = DTR_CONFIG_DIR;
   const std::string good = read(dir + "/admittance.yaml");

@@ -146,5 +146,28 @@ TEST(FaultMeasure, VelocityLoopSettlingOfAFirstOrderLagAfterARamp) {
   EXPECT_GT(t_below, v0 / A + 0.8 * lag_settling_s(T, A, eps));  // and it is not loose
 }
 
+TEST(FaultMeasure, SettlingAfterTheQuickStopPerAxisFromTheOnsetSpeeds) {
+  const std::array<double, 7> d{40, 40, 40, 3, 8, 8, 6};
+  const std::array<double, 7> t{0.02, 0.02, 0.02, 0.03, 0.02, 0.02, 0.02};
+  std::array<std::array<double, 3>, 3> w{};  // wheels -> base: wheel 1 drives x alone, r = 0.1
+  w[0] = {0.1, 0.0, 0.0};
+  std::array<double, 7> v{};
+  EXPECT_DOUBLE_EQ(settling_after_quick_stop(v, d, t, 0.02, w), 0.0);  // nothing moves
+  // The base at 0.25 m/s (wheel 1 at 2.5 rad/s): the ramp falls 4 m/s^2, 0.08 m/s behind.
+  v[0] = 2.5;
+  EXPECT_NEAR(settling_after_quick_stop(v, d, t, 0.02, w), 0.02 * std::log(0.08 / kRestLinear), 1e-12);
+  // q1 standing still adds nothing (its loop is 30 ms, but it has nothing to settle) ...
+  EXPECT_NEAR(settling_after_quick_stop(v, d, t, 0.02, w), 0.02 * std::log(8.0), 1e-12);
+  // ... moving at 0.05 m/s it is at most 0.05 m/s behind (below d T = 0.09): 30 ms ln 5.
+  v[3] = 0.05;
+  EXPECT_NEAR(settling_after_quick_stop(v, d, t, 0.02, w), 0.03 * std::log(5.0), 1e-12);
+  // A slow axis (below the threshold) never needs settling.
+  v = {};
+  v[0] = 0.05;  // 5 mm/s of base
+  EXPECT_DOUBLE_EQ(settling_after_quick_stop(v, d, t, 0.02, w), 0.0);
+  EXPECT_DOUBLE_EQ(lag_residual(0.02, 40.0, 0.3), 0.3);
+  EXPECT_DOUBLE_EQ(lag_residual(0.02, 40.0, -3.0), 0.8);
+}
+
 }  // namespace
 }  // namespace dtr::launch::measure

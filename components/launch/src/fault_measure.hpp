@@ -151,6 +151,24 @@ inline long practices_lost(long figure_ends, long practices, long recorded_losse
   return d > 0 ? d : 0;
 }
 
+// What a first-order loop (time constant T) can still be doing when its quick-stop reference
+// reaches zero: at most A T (the tracking bound below) and at most the largest |reference|
+// during the ramp (a lag never overshoots its reference's range), which is the axis' speed
+// at the onset (ref_max).
+inline double lag_residual(double time_constant_s, double max_ref_rate, double ref_max) noexcept {
+  return std::fmin(max_ref_rate * time_constant_s, std::fabs(ref_max));
+}
+
+// The settling term of the stop budget (docs/fault-matrix.md "Budgets"): the largest time,
+// over the axes the rest test looks at, that a drive's velocity loop needs after the quick-stop
+// ramps to get below the rest threshold. v: joint velocities at the onset (wheels rad/s, q1
+// m/s, q2..q4 rad/s), d: quick-stop decelerations, t: velocity-loop time constants,
+// t_base: the base's (the simulated base follows its twist reference, W times the wheels'
+// references, with one lag), w: wheel speeds -> base twist (RobotModel::wheels_to_base).
+inline double settling_after_quick_stop(const std::array<double, 7>& v, const std::array<double, 7>& d,
+                                        const std::array<double, 7>& t, double t_base,
+                                        const std::array<std::array<double, 3>, 3>& w) noexcept;
+
 // Settling of a first-order velocity loop (time constant T, s) whose reference falls at most
 // A (units/s^2): its tracking error |r - v| stays <= A T (from a start tracking no faster
 // reference), so when the reference reaches zero |v| <= A T, and it is below eps
@@ -159,6 +177,28 @@ inline double lag_settling_s(double time_constant_s, double max_ref_rate, double
   const double residual = max_ref_rate * time_constant_s;
   if (!(time_constant_s > 0.0) || !(residual > eps)) return 0.0;
   return time_constant_s * std::log(residual / eps);
+}
+
+inline double settling_after_quick_stop(const std::array<double, 7>& v, const std::array<double, 7>& d,
+                                        const std::array<double, 7>& t, double t_base,
+                                        const std::array<std::array<double, 3>, 3>& w) noexcept {
+  double worst = 0.0;
+  for (std::size_t a = 0; a < 3; ++a) {  // vx, vy, wz
+    double rate = 0.0, ref = 0.0;
+    for (std::size_t j = 0; j < 3; ++j) {
+      rate += std::fabs(w[a][j]) * d[j];
+      ref += std::fabs(w[a][j]) * std::fabs(v[j]);  // each wheel's reference falls from |v_j| to 0
+    }
+    const double eps = a < 2 ? kRestLinear : kRestAngular;
+    const double res = lag_residual(t_base, rate, ref);
+    if (res > eps) worst = std::fmax(worst, t_base * std::log(res / eps));
+  }
+  for (std::size_t i = 3; i < 7; ++i) {
+    const double eps = i == 3 ? kRestLinear : kRestAngular;
+    const double res = lag_residual(t[i], d[i], v[i]);
+    if (res > eps) worst = std::fmax(worst, t[i] * std::log(res / eps));
+  }
+  return worst;
 }
 
 }  // namespace measure

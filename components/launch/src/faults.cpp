@@ -123,42 +123,32 @@ struct Budgets {
   double cycle_s = 0.0;
   std::array<double, 7> quick_stop_deceleration{};
   std::string decel_source;
-  // The drives' velocity loops after the ramp (docs/fault-matrix.md "Budgets"): the largest
-  // lag_settling_s over the axes the rest test looks at (base vx, vy, wz; q1..q4).
-  double settle_s = 0.0;
+  // The drives' velocity loops after the ramp (docs/fault-matrix.md "Budgets"): the
+  // velocity-loop time constants and the base's kinematics for
+  // measure::settling_after_quick_stop.
+  std::array<double, 7> time_constant_s{};
+  double base_time_constant_s = 0.0;
+  std::array<std::array<double, 3>, 3> wheels_to_base{};
   std::string settle_source;
 };
 
 std::string fmt(const char* f, double v);
 
-// The settling term: the velocity loops' time constants of the robot's drives
-// (config/sim.yaml physics.drive_time_constant_s: the loop the simulated robot moves with),
-// the quick-stop decelerations d_i, and for the base the omni kinematics of config/robot.urdf
-// (wheels_to_base: the base's reference falls at most sum_j |W_aj| d_j on axis a).
+// The settling term's inputs: the velocity loops' time constants of the robot's drives
+// (config/sim.yaml physics.drive_time_constant_s: the loops the simulated robot moves with; the
+// physics gives the base the mean of the three wheels', the budget their largest) and the
+// omni kinematics of config/robot.urdf.
 void add_settling(Budgets& b, const fs::path& config) {
   const ConfigNode sim = ConfigNode::load_file((config / "sim.yaml").string());
   const std::vector<double> tc = sim.child("physics").get_list<double>("drive_time_constant_s", 7);
+  for (std::size_t i = 0; i < 7; ++i) b.time_constant_s[i] = tc[i];
+  b.base_time_constant_s = std::max({tc[0], tc[1], tc[2]});
   const RobotModel model = RobotModel::load((config / "robot.urdf").string());
   const Eigen::Matrix3d& w = model.wheels_to_base();
-  const double t_base = std::max({tc[0], tc[1], tc[2]});  // the physics uses their mean
-  std::string worst;
-  auto take = [&](const char* axis, double t, double a, double eps) {
-    const double s = measure::lag_settling_s(t, a, eps);
-    if (s > b.settle_s) {
-      b.settle_s = s;
-      worst = std::string(axis) + ": T " + fmt("%.0f", 1e3 * t) + " ms, reference falling at most " + fmt("%.3g", a);
-    }
-  };
-  static const char* const base_axis[] = {"vx", "vy", "wz"};
-  for (int a = 0; a < 3; ++a) {
-    double rate = 0.0;
-    for (int j = 0; j < 3; ++j) rate += std::fabs(w(a, j)) * b.quick_stop_deceleration[static_cast<std::size_t>(j)];
-    take(base_axis[a], t_base, rate, a < 2 ? measure::kRestLinear : measure::kRestAngular);
-  }
-  static const char* const joint[] = {"q1", "q2", "q3", "q4"};
-  for (std::size_t i = 3; i < 7; ++i)
-    take(joint[i - 3], tc[i], b.quick_stop_deceleration[i], i == 3 ? measure::kRestLinear : measure::kRestAngular);
-  b.settle_source = sim.source() + " physics.drive_time_constant_s; worst " + worst;
+  for (int a = 0; a < 3; ++a)
+    for (int j = 0; j < 3; ++j) b.wheels_to_base[static_cast<std::size_t>(a)][static_cast<std::size_t>(j)] = w(a, j);
+  b.settle_source = sim.source() + " physics.drive_time_constant_s (base " + fmt("%.0f", 1e3 * b.base_time_constant_s) +
+                    " ms), " + (config / "robot.urdf").string() + " wheels";
 }
 
 // The servo's command deadline and cycle from config/joint_servo.yaml; the quick-stop
@@ -226,6 +216,7 @@ struct Row {
   bool stopped = false;
   double rest_ms = NAN;         // NaN: did not come to rest (or did not have to)
   double rest_budget_ms = NAN;
+  double settle_ms = NAN;       // its velocity-loop settling part
   double peak_fi_n = 0.0;
   std::array<double, 3> fi_min{}, fi_max{};
   std::string stop_reason = "STOP_NONE";
@@ -647,7 +638,10 @@ Row run_fault(const FaultSpec& f, const FaultsOptions& fo, const Budgets& budget
     double vmax_over_decel = 0.0;
     for (std::size_t i = 0; i < 7; ++i)
       vmax_over_decel = std::max(vmax_over_decel, std::fabs(v_inject[i]) / budgets.quick_stop_deceleration[i]);
-    row.rest_budget_ms = 1e3 * (budgets.command_timeout_s + budgets.cycle_s + vmax_over_decel + budgets.settle_s);
+    row.settle_ms = 1e3 * measure::settling_after_quick_stop(v_inject, budgets.quick_stop_deceleration,
+                                                             budgets.time_constant_s, budgets.base_time_constant_s,
+                                                             budgets.wheels_to_base);
+    row.rest_budget_ms = 1e3 * (budgets.command_timeout_s + budgets.cycle_s + vmax_over_decel) + row.settle_ms;
     const double window_end = !std::isnan(t_first_reset) ? t_first_reset
                               : row.stopped             ? stops_until
                                                         : t_inject + std::max(f.duration_s, 2.0) + 3.0;
@@ -722,7 +716,11 @@ Row run_fault(const FaultSpec& f, const FaultsOptions& fo, const Budgets& budget
   if (row.samples_lost != 0)
     row.failures.push_back(row.samples_lost < 0 ? "samples not measured"
                                                 : std::to_string(row.samples_lost) + " sample(s) lost");
-  row.did = "at " + fmt("%.2f", row.speed_at_fault) + " m/s: " +
+  row.did = "at " + fmt("%.2f", row.speed_at_fault) + " m/s" +
+            (std::isnan(row.rest_budget_ms) ? std::string()
+                                            : " (rest budget " + fmt("%.0f", row.rest_budget_ms) + " ms, of which " +
+                                                  fmt("%.0f", row.settle_ms) + " ms the velocity loops' settling)") +
+            ": " +
             (row.stopped ? "stopped (" + row.stop_source + ")" : std::string("did not stop"));
   if (row.restarts > 0) row.did += "; " + std::string(f.target) + " restarted";
   if (row.resets > 0) row.did += "; " + std::to_string(row.resets) + " reset(s)";
@@ -770,10 +768,10 @@ int faults(const FaultsOptions& fo) {
   std::printf("fault matrix: %zu fault(s), %u figures each (the fault in figure %u at its peak speed), out %s\n",
               chosen.size(), fo.figures, fo.fault_figure, top.c_str());
   std::printf("budgets: rest <= %.0f ms (command deadline) + %.0f ms (servo cycle) + max |v_i| / d_i (d_i from %s) "
-              "+ %.1f ms (velocity-loop settling below the rest thresholds: %s); "
+              "+ the velocity loops' settling below the rest thresholds (from %s); "
               "|Fi| within 1.25 x IV-A: x [%.1f, %.1f] N, y [%.1f, %.1f] N, phi [%.1f, %.1f] N m; nothing lost\n",
               1e3 * budgets.command_timeout_s, 1e3 * budgets.cycle_s, budgets.decel_source.c_str(),
-              1e3 * budgets.settle_s, budgets.settle_source.c_str(),
+              budgets.settle_source.c_str(),
               kForceFactor * kFdMin[0], kForceFactor * kFdMax[0], kForceFactor * kFdMin[1], kForceFactor * kFdMax[1],
               kForceFactor * kFdMin[2], kForceFactor * kFdMax[2]);
   std::fflush(stdout);

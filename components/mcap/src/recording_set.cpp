@@ -1,6 +1,11 @@
 #include "dtr/mcap/recording_set.hpp"
 
 #include <algorithm>
+#include <map>
+#include <tuple>
+
+#include "dtr/mcap/mcap_reader.hpp"
+#include "dtr/mcap/mcap_writer.hpp"
 #include <cstdio>
 #include <filesystem>
 #include <system_error>
@@ -65,6 +70,59 @@ std::vector<std::string> recording_set_paths(const std::string& output) {
   std::vector<std::string> paths;
   for (const auto& f : recording_set(output)) paths.push_back(f.path);
   return paths;
+}
+
+MergeReport merge_recording_set(const std::vector<std::string>& files, const std::string& out) {
+  MergeReport rep;
+  WriterOptions wo;
+  wo.compression = Compression::none;
+  wo.library = "dtr-mcap merged recording set";
+  McapWriter w;
+  w.open(out, wo);
+  std::map<std::tuple<std::string, std::string, std::string, std::string>, std::uint16_t> channels;
+  bool first = true;
+  for (const std::string& f : files) {
+    McapReader r;
+    try {
+      r.open(f);
+    } catch (const McapError& e) {
+      rep.problems.push_back(e.what());
+      continue;
+    }
+    if (first) {
+      // Attachments and metadata first, as dtr-record writes them (a reader that stops at
+      // the first message collects them): a read that stops at once meets them.
+      r.read([](const MessageView&) { return false; });
+      for (const auto& a : r.attachments()) w.add_attachment(a.name, a.media_type, a.log_time, a.create_time, a.data);
+      for (const auto& m : r.metadata()) w.add_metadata(m.name, m.metadata);
+      first = false;
+    }
+    std::string error;
+    const ReadReport rr = r.read([&](const MessageView& m) {
+      if (m.channel == nullptr) return true;
+      const auto sit = r.schemas().find(m.channel->schema_id);
+      const std::string sname = sit == r.schemas().end() ? std::string() : sit->second.name;
+      const auto key = std::make_tuple(m.channel->topic, sname, m.channel->message_encoding,
+                                       sit == r.schemas().end() ? std::string() : sit->second.encoding);
+      auto it = channels.find(key);
+      if (it == channels.end()) {
+        const std::uint16_t schema =
+            sit == r.schemas().end() ? 0 : w.add_schema(sname, sit->second.encoding, sit->second.data);
+        it = channels.emplace(key, w.add_channel(schema, m.channel->topic, m.channel->message_encoding,
+                                                 m.channel->metadata)).first;
+      }
+      if (!w.write_message(it->second, m.sequence, m.log_time, m.publish_time, m.data, m.size)) {
+        error = w.error();
+        return false;
+      }
+      ++rep.messages;
+      return true;
+    });
+    if (!error.empty()) throw McapError(out + ": " + error);
+    if (!rr.problem.empty()) rep.problems.push_back(rr.problem);
+  }
+  if (!w.close()) throw McapError(out + ": " + w.error());
+  return rep;
 }
 
 }  // namespace dtr::mcap

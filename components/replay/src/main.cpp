@@ -10,7 +10,10 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <filesystem>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -28,6 +31,7 @@
 #include "dtr/common/progress_line.hpp"
 #include "dtr/common/periodic_loop.hpp"
 #include "dtr/mcap/mcap_reader.hpp"
+#include "dtr/mcap/recording_set.hpp"
 #include "dtr/record/topic_filter.hpp"
 #include "dtr/replay/admittance_regression_core.hpp"
 #include "dtr/replay/coach_regression_core.hpp"
@@ -462,7 +466,10 @@ int main(int argc, char** argv) {
   CLI::App app{"dtr-replay: publish an MCAP recording on DDS, or run it through the cores (--regression)", "dtr-replay"};
   Options o;
   dtr::add_common_options(app, o.common, "replay.yaml");
-  app.add_option("file", o.file, "MCAP file (dtr-record)")->required()->check(CLI::ExistingFile);
+  app.add_option("file", o.file,
+                 "MCAP file (dtr-record -o FILE; with the files FILE_NNN of a split or restarted recorder: "
+                 "read as one recording)")
+      ->required();
   app.add_option("--rate", o.rate, "Speed factor (2 = twice real time; 0 = as fast as possible)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--start-offset", o.start_offset_s, "Start this many seconds into the recording")
@@ -489,9 +496,54 @@ int main(int argc, char** argv) {
   app.add_option("--lesson", o.lesson, "Lesson plan of the admittance core for --regression (default: the "
                                        "recording's lesson.yaml attachment, else the configuration's lesson)");
   if (const int rc = dtr::parse_command_line(app, argc, argv, o.common); rc >= 0) return rc;
+  // The recording's set (dtr/mcap/recording_set.hpp): FILE, then FILE_NNN by number.
+  const std::vector<std::string> set = dtr::mcap::recording_set_paths(o.file);
+  if (set.empty()) {
+    std::fprintf(stderr, "dtr-replay: error: %s: no such file (nor numbered files %s of a recording)\n", o.file.c_str(),
+                 dtr::mcap::numbered_name(o.file, 0).c_str());
+    return 2;
+  }
+  struct TempFile {
+    std::string path;
+    ~TempFile() {
+      if (!path.empty()) std::remove(path.c_str());
+    }
+  } merged;
   try {
     ReplayConfig cfg = ReplayConfig::load_file(o.common.config);
-    if (o.info) return info(o);
+    if (o.info) {
+      if (set.size() == 1) {
+        o.file = set.front();
+        return info(o);
+      }
+      std::printf("recording:   %s: %zu files (a split or restarted recorder), in this order\n", o.file.c_str(),
+                  set.size());
+      int rc = 0;
+      for (const std::string& f : set) {
+        std::printf("\n");
+        Options one = o;
+        one.file = f;
+        rc = std::max(rc, info(one));
+      }
+      return rc;
+    }
+    if (set.size() > 1) {
+      // Playback and --regression read one file: the set's messages merged, in order.
+      char tmpl[] = "/tmp/dtr-replay-set-XXXXXX";
+      const int fd = mkstemp(tmpl);
+      if (fd < 0) throw std::runtime_error("cannot make a temporary file for the recording set");
+      close(fd);
+      merged.path = tmpl;
+      const dtr::mcap::MergeReport mr = dtr::mcap::merge_recording_set(set, merged.path);
+      std::string names;
+      for (const auto& f : set) names += (names.empty() ? "" : ", ") + f;
+      std::fprintf(stderr, "dtr-replay: note: %s is a recording of %zu files (%s): %llu message(s) read as one\n",
+                   o.file.c_str(), set.size(), names.c_str(), static_cast<unsigned long long>(mr.messages));
+      for (const auto& p : mr.problems) std::fprintf(stderr, "dtr-replay: warning: %s\n", p.c_str());
+      o.file = merged.path;
+    } else {
+      o.file = set.front();
+    }
     if (o.regression) return regression(o, cfg);
     ReplayNode node(std::move(o), std::move(cfg));
     return dtr::run_component(node);

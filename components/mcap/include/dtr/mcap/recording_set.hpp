@@ -4,6 +4,7 @@
 // restarted recorders write. A recorder never overwrites a file of its set (docs/tools.md
 // "Restarts"); readers (dtr-replay, dtr-launch faults) take the whole set in this order.
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -24,5 +25,17 @@ std::vector<RecordingSetFile> recording_set(const std::string& output);
 // The paths of recording_set(output); when `output` names no set but is an existing file,
 // just that file (e.g. one split file given by its own name).
 std::vector<std::string> recording_set_paths(const std::string& output);
+
+struct MergeReport {
+  std::uint64_t messages = 0;
+  std::vector<std::string> problems;  // damaged files, read up to their last good record
+};
+
+// Writes the messages of `files` in order into one MCAP file `out` (uncompressed): one channel
+// per (topic, schema, encoding), the original log and publish times and sequences, the
+// attachments and metadata of the first file. For readers that take one file (dtr-replay's
+// playback and --regression read a recording set through it). Throws McapError when `out`
+// cannot be written.
+MergeReport merge_recording_set(const std::vector<std::string>& files, const std::string& out);
 
 }  // namespace dtr::mcap
