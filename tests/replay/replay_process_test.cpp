@@ -63,6 +63,61 @@ TEST(ReplayGolden, TheGoldenLessonThroughTheCoachCoreIsIdentical) {
   EXPECT_NE(out.find("dtr/coach/gains 6"), std::string::npos) << out;
 }
 
+// A recording in two files, as a restarted (or splitting) dtr-record leaves it: the golden's
+// first half in set.mcap, the rest in set_001.mcap, each with the attachments. dtr-replay
+// set.mcap reads both: the regression reproduces every output of the whole lesson (with only
+// the first file it would compare fewer), --info names both files.
+TEST(ReplayGolden, ARecordingOfSeveralFilesIsReadAsOne) {
+  ASSERT_TRUE(file_exists(kGolden));
+  const std::string dir = temp_dir("golden-set");
+  mcap::McapReader r;
+  r.open(kGolden);
+  std::uint64_t total = 0;
+  r.read([&](const mcap::MessageView&) {
+    ++total;
+    return true;
+  });
+  ASSERT_GT(total, 100u);
+  mcap::McapWriter w[2];
+  std::map<std::uint16_t, std::uint16_t> ids[2];
+  for (int k = 0; k < 2; ++k) {
+    w[k].open(dir + (k == 0 ? "/set.mcap" : "/set_001.mcap"), mcap::WriterOptions{});
+    for (const auto& a : r.attachments()) w[k].add_attachment(a.name, a.media_type, a.log_time, a.create_time, a.data);
+  }
+  std::uint64_t n = 0;
+  r.read([&](const mcap::MessageView& m) {
+    const int k = n++ < total / 2 ? 0 : 1;
+    if (!ids[k].count(m.channel->id)) {
+      const auto& sc = r.schemas().at(m.channel->schema_id);
+      ids[k][m.channel->id] = w[k].add_channel(w[k].add_schema(sc.name, sc.encoding, sc.data), m.channel->topic,
+                                               m.channel->message_encoding, m.channel->metadata);
+    }
+    w[k].write_message(ids[k][m.channel->id], m.sequence, m.log_time, m.publish_time, m.data, m.size);
+    return true;
+  });
+  ASSERT_TRUE(w[0].close());
+  ASSERT_TRUE(w[1].close());
+  std::string out, err;
+  ASSERT_EQ(run(replay({dir + "/set.mcap", "--regression"}), dir, 60, &out, &err), 0) << out << err;
+  EXPECT_NE(out.find("regression: identical"), std::string::npos) << out;
+  EXPECT_NE(out.find("dtr/coach/feedback 7"), std::string::npos) << out;  // all of them: both files
+  EXPECT_NE(out.find("dtr/coach/gains 6"), std::string::npos) << out;
+  EXPECT_NE(err.find("is a recording of 2 files"), std::string::npos) << err;
+  std::string iout, ierr;
+  EXPECT_EQ(run(replay({dir + "/set.mcap", "--info"}), dir, 30, &iout, &ierr), 0) << iout << ierr;
+  EXPECT_NE(iout.find("2 files"), std::string::npos) << iout;
+  EXPECT_NE(iout.find(dir + "/set_001.mcap"), std::string::npos) << iout;
+  // One file of the set by its own name: that file alone (fewer outputs than the lesson's).
+  std::string oout, oerr;
+  run(replay({dir + "/set_001.mcap", "--regression"}), dir, 60, &oout, &oerr);
+  EXPECT_EQ(oerr.find("is a recording of"), std::string::npos) << oerr;
+  EXPECT_EQ(oout.find("dtr/coach/feedback 7"), std::string::npos) << oout;
+  // A name with no file at all: exit 2 naming it.
+  std::string nout, nerr;
+  EXPECT_EQ(run(replay({dir + "/none.mcap", "--info"}), dir, 30, &nout, &nerr), 2) << nout << nerr;
+  EXPECT_NE(nerr.find(dir + "/none.mcap: no such file"), std::string::npos) << nerr;
+}
+
 TEST(ReplayGolden, ATamperedRecordingFailsNamingTimeTopicAndField) {
   const std::string dir = temp_dir("golden-bad");
   const std::string bad = dir + "/bad.mcap";
