@@ -5,15 +5,21 @@
 #include <cstring>
 
 namespace dtr {
+namespace {
+constexpr std::size_t kWriteBlockMax = 0, kWriteBlockPeriod = 1;
+}
 
 HealthReporter::HealthReporter(Participant& participant, const std::string& component,
                                double expected_rate_hz, double period_s)
     : writer_(participant.make_writer<msg::Health>(topics::kHealth)),
+      timing_(participant.write_timing()),
       period_ns_(static_cast<std::int64_t>(period_s * 1e9)) {
   sample_.component_name(component.substr(0, 31));
   sample_.expected_rate_hz(expected_rate_hz);
   sample_.state(msg::LC_UNCONFIGURED);
   sample_.counters().reserve(msg::MAX_COUNTERS);
+  add_counter("write_block_max_ms");     // slot kWriteBlockMax
+  add_counter("write_block_period_ms");  // slot kWriteBlockPeriod
 }
 
 std::size_t HealthReporter::add_counter(const std::string& name) {
@@ -45,6 +51,8 @@ void HealthReporter::maybe_publish(std::int64_t now_ns, bool force) noexcept {
   next_ns_ = now_ns + period_ns_;
   sample_.header().stamp_ns(now_ns);
   sample_.header().source("");
+  sample_.counters()[kWriteBlockMax].value(static_cast<double>(timing_->max_ns.load()) * 1e-6);
+  sample_.counters()[kWriteBlockPeriod].value(static_cast<double>(timing_->take_period()) * 1e-6);
   writer_.write(sample_);
 }
 

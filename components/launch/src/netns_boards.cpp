@@ -324,6 +324,10 @@ void NetnsBoards::probe_loop() noexcept {
   std::map<std::string, std::int64_t> last_seen;   // board -> wall ns of its latest data here
   std::vector<std::int64_t> down_ns(results_.size(), 0), up_ns(results_.size(), 0);
   std::vector<std::int64_t> reset_ns(results_.size(), 0), clear_ns(results_.size(), 0);
+  struct WriteBlockWindow {
+    std::map<std::string, double> baseline;   // component -> write_block_max_ms before the cut
+  };
+  std::vector<WriteBlockWindow> write_windows(results_.size());
   while (!stop_) {
     const std::int64_t now = now_ns();
     // Data of each board, as it arrives at the operator.
@@ -341,12 +345,36 @@ void NetnsBoards::probe_loop() noexcept {
       const std::string c = h.component_name().to_string();
       const auto b = board_of_component_.find(c);
       if (b != board_of_component_.end()) last_seen[b->second] = now;
-      for (const auto& k : h.counters())
-        if (k.name().to_string() == "write_block_max_ms") {
-          std::lock_guard<std::mutex> l(m_);
-          double& v = write_block_ms_[c];
-          v = std::max(v, k.value());
+      double since_start = -1.0, period = -1.0;
+      for (const auto& k : h.counters()) {
+        if (k.name().to_string() == "write_block_max_ms") since_start = k.value();
+        if (k.name().to_string() == "write_block_period_ms") period = k.value();
+      }
+      if (since_start < 0.0) continue;
+      std::lock_guard<std::mutex> l(m_);
+      double& v = write_block_ms_[c];
+      v = std::max(v, since_start);
+      // Each cut's window: from the cut to the next cut (or the end of the run).
+      for (std::size_t i = 0; i < results_.size(); ++i) {
+        WriteBlockWindow& wb = write_windows[i];
+        const bool before = down_ns[i] == 0;
+        const bool after = i + 1 < results_.size() && down_ns[i + 1] != 0;
+        if (before) {
+          wb.baseline[c] = since_start;
+          continue;
         }
+        if (after) continue;
+        // The reports the cut kept from the operator are lost, not their maximum: the
+        // since-start figure rose past its value before the cut, the rise was in the window.
+        const auto base = wb.baseline.find(c);
+        double in_window = std::max(0.0, period);
+        if (base == wb.baseline.end() || since_start > base->second) in_window = std::max(in_window, since_start);
+        LinkCutResult& r = results_[i];
+        if (in_window > r.max_write_block_ms) {
+          r.max_write_block_ms = in_window;
+          r.max_write_block_component = c;
+        }
+      }
     }
     while (figures.take(fe)) {
       if (fe.header().stamp_ns() < started - 1'000'000'000) continue;  // an older run's history
@@ -460,16 +488,16 @@ void NetnsBoards::on_output(const std::string& text) {
 std::vector<std::string> NetnsBoards::describe_cuts() const {
   std::lock_guard<std::mutex> l(m_);
   std::vector<std::string> lines;
-  double wb = 0.0;
-  for (const auto& [c, v] : write_block_ms_) wb = std::max(wb, v);
   for (const auto& r : results_) {
     char b[400];
     std::snprintf(b, sizeof b,
                   "link cut %s@%g:%g: %s; servo stop %s ms after its last command; data again %s s after the "
-                  "link's return; operator reset +%s s, servo cleared +%s s, resumed %s; longest write() %s ms",
+                  "link's return; operator reset +%s s, servo cleared +%s s, resumed %s; longest write() %s ms (%s)",
                   r.cut.board.c_str(), r.cut.t_s, r.cut.d_s, r.up_at_s >= 0.0 ? "done" : "NOT DONE",
                   num(r.stop_latency_ms, 0).c_str(), num(r.rediscovery_s, 3).c_str(), num(r.reset_after_s, 2).c_str(),
-                  num(r.cleared_after_s, 2).c_str(), r.resumed ? "yes" : "no", num(wb, 2).c_str());
+                  num(r.cleared_after_s, 2).c_str(), r.resumed ? "yes" : "no",
+                  r.max_write_block_ms < 0.0 ? "not reported" : num(r.max_write_block_ms, 2).c_str(),
+                  r.max_write_block_component.empty() ? "-" : r.max_write_block_component.c_str());
     lines.emplace_back(b);
   }
   return lines;
@@ -493,8 +521,6 @@ std::string NetnsBoards::summary_json() const {
   }
   s << "\n  ],\n  \"operator\": {\"address\": " << quoted(operator_address_) << ", \"namespace\": "
     << quoted(prefix_ + "-op") << ", \"qos\": " << quoted(operator_qos_) << "},\n";
-  double wb = -1.0;
-  for (const auto& [c, v] : write_block_ms_) wb = std::max(wb, v);
   s << "  \"write_block_max_ms\": {";
   bool first = true;
   for (const auto& [c, v] : write_block_ms_) {
@@ -507,7 +533,8 @@ std::string NetnsBoards::summary_json() const {
     s << (i ? "," : "") << "\n    {\"board\": " << quoted(r.cut.board) << ", \"t_s\": " << num(r.cut.t_s)
       << ", \"d_s\": " << num(r.cut.d_s) << ", \"down_at_s\": " << num(r.down_at_s) << ", \"up_at_s\": "
       << num(r.up_at_s) << ", \"stop_latency_ms\": " << (r.stop_latency_ms < 0.0 ? "null" : num(r.stop_latency_ms, 1))
-      << ", \"max_write_block_ms\": " << (wb < 0.0 ? "null" : num(wb, 3))
+      << ", \"max_write_block_ms\": " << (r.max_write_block_ms < 0.0 ? "null" : num(r.max_write_block_ms, 3))
+      << ", \"max_write_block_component\": " << quoted(r.max_write_block_component)
       << ", \"rediscovery_s\": " << (r.rediscovery_s < 0.0 ? "null" : num(r.rediscovery_s))
       << ", \"reset_after_s\": " << (r.reset_after_s < 0.0 ? "null" : num(r.reset_after_s))
       << ", \"cleared_after_s\": " << (r.cleared_after_s < 0.0 ? "null" : num(r.cleared_after_s))

@@ -51,7 +51,10 @@ struct LinkCutResult {
   bool done = false;
   double down_at_s = -1.0, up_at_s = -1.0;     // lesson clock (s since the first figure event)
   double stop_latency_ms = -1.0;               // servo: last command received -> its stop
-  double max_write_block_ms = -1.0;            // any writer of any board (health, since start)
+  // The longest write() of any writer of any board (health: write_block_period_ms, and
+  // write_block_max_ms when it rose) from the cut to the next cut or the end of the run.
+  double max_write_block_ms = -1.0;
+  std::string max_write_block_component;
   double rediscovery_s = -1.0;                 // link back -> the board's data at the operator
   double reset_after_s = -1.0;                 // link back -> the operator's reset
   double cleared_after_s = -1.0;               // link back -> the servo's stop cleared
@@ -120,7 +123,7 @@ class NetnsBoards {
   std::vector<LinkCutResult> results_;
   std::atomic<std::int64_t> t0_wall_ns_{0};  // first figure event
   std::atomic<bool> reset_blocked_{false};
-  std::map<std::string, double> write_block_ms_;   // component -> its health's counter
+  std::map<std::string, double> write_block_ms_;   // component -> write_block_max_ms (since start)
   std::vector<double> latency_us_;
   std::vector<std::pair<std::int64_t, double>> servo_stop_logs_;   // wall ns, ms without a command                 // wrench: source -> reception at the operator
   bool removed_ = false;

@@ -20,6 +20,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "dtr/common/dds.hpp"
 #include "dtr/common/identity.hpp"
 #include "dtr/common/cli.hpp"
 #include "dtr/common/config.hpp"
@@ -325,6 +326,9 @@ class RecordNode : public Component {
       c.value(v);
       h.counters().push_back(c);
     };
+    // As HealthReporter's first two (its only writer is this one).
+    add("write_block_max_ms", static_cast<double>(write_timing_.max_ns.load()) * 1e-6);
+    add("write_block_period_ms", static_cast<double>(write_timing_.take_period()) * 1e-6);
     add("samples", static_cast<double>(t.received));
     add("lost", static_cast<double>(t.lost));
     add("topics", static_cast<double>(counts_.topics().size()));
@@ -332,7 +336,10 @@ class RecordNode : public Component {
     add("megabytes", recording_ ? static_cast<double>(recording_->bytes()) / 1e6 : 0.0);
     h.last_error(error_.substr(0, 127));
     tools::RawSample raw;
-    if (tools::serialize_payload(h, raw.bytes)) health_writer_->write(&raw);
+    if (!tools::serialize_payload(h, raw.bytes)) return;
+    const std::int64_t t0 = write_clock_ns();
+    health_writer_->write(&raw);
+    write_timing_.record(write_clock_ns() - t0);
   }
 
   struct Derived {
@@ -355,6 +362,7 @@ class RecordNode : public Component {
   tools::RawReadLoop loop_;
   LossCounter counts_;
   fdds::DataWriter* health_writer_ = nullptr;
+  WriteTiming write_timing_;
   std::uint64_t health_seq_ = 0;
   std::int64_t last_health_ns_ = 0;
   std::uint64_t last_received_ = 0;

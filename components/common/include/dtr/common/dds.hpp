@@ -69,7 +69,36 @@ struct EndpointCounters {
   std::atomic<std::uint64_t> matched{0};          // current matched peers
   std::atomic<std::uint64_t> incompatible_qos{0};
   std::atomic<std::uint64_t> liveliness_lost{0};  // reader: a writer lost liveliness
+  std::atomic<std::int64_t> write_max_ns{0};      // writer: longest DataWriter::write()
 };
+
+// How long DataWriter::write() blocked (CLOCK_MONOTONIC around the call), the longest since
+// start and since the last take_period(), over every writer of a participant. A blocked
+// socket send or a reliable writer waiting for acknowledgements stalls the calling loop:
+// SYSTEM.md section 5, docs/deploy.md. record() is lock-free, noexcept, allocation-free.
+struct WriteTiming {
+  std::atomic<std::int64_t> max_ns{0};
+  std::atomic<std::int64_t> period_max_ns{0};
+  // Raises `a` to `ns` if larger (one relaxed load when not).
+  static void raise(std::atomic<std::int64_t>& a, std::int64_t ns) noexcept {
+    std::int64_t cur = a.load(std::memory_order_relaxed);
+    while (ns > cur && !a.compare_exchange_weak(cur, ns, std::memory_order_relaxed)) {
+    }
+  }
+  void record(std::int64_t ns) noexcept {
+    raise(max_ns, ns);
+    raise(period_max_ns, ns);
+  }
+  // The longest since the previous call, and a new period starts.
+  std::int64_t take_period() noexcept { return period_max_ns.exchange(0, std::memory_order_relaxed); }
+};
+
+// CLOCK_MONOTONIC in ns (vDSO: no system call).
+inline std::int64_t write_clock_ns() noexcept {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
 
 namespace detail {
 class EndpointListener;
@@ -98,7 +127,12 @@ class Writer {
       return e;
     }
     ++seq_;
-    if (!writer_->write(&sample)) return "DataWriter::write failed";
+    const std::int64_t t0 = write_clock_ns();
+    const bool ok = writer_->write(&sample);
+    const std::int64_t dt = write_clock_ns() - t0;
+    WriteTiming::raise(counters_->write_max_ns, dt);
+    if (timing_) timing_->record(dt);
+    if (!ok) return "DataWriter::write failed";
     counters_->samples.fetch_add(1, std::memory_order_relaxed);
     return nullptr;
   }
@@ -115,6 +149,7 @@ class Writer {
   friend class Participant;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   std::shared_ptr<EndpointCounters> counters_;
+  std::shared_ptr<WriteTiming> timing_;   // the participant's
   std::uint64_t seq_ = 0;
   std::string source_;
 };
@@ -188,6 +223,7 @@ class Participant {
     w.counters_ = std::make_shared<EndpointCounters>();
     w.writer_ = create_writer(topic, profile, register_type<T>(), w.counters_);
     w.source_ = options_.name.substr(0, 31);
+    w.timing_ = write_timing_;
     return w;
   }
   template <typename T>
@@ -204,6 +240,8 @@ class Participant {
 
   eprosima::fastdds::dds::DomainParticipant* raw() const { return participant_; }
   const DdsOptions& options() const { return options_; }
+  // The write() durations of every Writer made here (HealthReporter reports them).
+  const std::shared_ptr<WriteTiming>& write_timing() const noexcept { return write_timing_; }
 
  private:
   template <typename T>
@@ -228,6 +266,7 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::vector<std::unique_ptr<detail::EndpointListener>> listeners_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::shared_ptr<WriteTiming> write_timing_ = std::make_shared<WriteTiming>();
 };
 
 // A wait-set loop: handlers run on the caller's thread when their reader has data, or

@@ -1,8 +1,10 @@
 #pragma once
 // Publishes a component's Health on dtr/health at a fixed period: lifecycle state, loop
-// rate against the expected one, deadline misses, up to 16 named counters and the last
-// error. Counters are set from the loop thread (no allocation after set-up: the counter
-// slots are registered at configure time).
+// rate against the expected one, deadline misses, up to MAX_COUNTERS (24) named counters and
+// the last error. Counters are set from the loop thread (no allocation after set-up: the
+// counter slots are registered at configure time). The first two counters of every reporter
+// are the participant's write() durations (WriteTiming, dds.hpp): write_block_max_ms (the
+// longest since start) and write_block_period_ms (the longest since the previous report).
 #include <array>
 #include <cstdint>
 #include <string>
@@ -29,6 +31,7 @@ class HealthReporter {
 
  private:
   Writer<msg::Health> writer_;
+  std::shared_ptr<WriteTiming> timing_;
   msg::Health sample_;
   std::int64_t period_ns_;
   std::int64_t next_ns_ = 0;
