@@ -45,5 +45,7 @@ dtr_add_test(launch_fault_measure
 target_include_directories(test_launch_fault_measure PRIVATE ${PROJECT_SOURCE_DIR}/components/launch/src)
 # The deployment across three network namespaces with a cut of the base board's link
 # (needs root and every executable of the lesson; skipped with the reason otherwise).
+# Real-time processes, and a 5 ms write() budget: nothing else beside it (RUN_SERIAL).
 add_test(NAME launch_netns_lesson COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns_lesson_test.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(launch_netns_lesson PROPERTIES TIMEOUT 240 SKIP_RETURN_CODE 77 LABELS "launch;netns")
+set_tests_properties(launch_netns_lesson PROPERTIES TIMEOUT 240 SKIP_RETURN_CODE 77 LABELS "launch;netns"
+  RUN_SERIAL TRUE)

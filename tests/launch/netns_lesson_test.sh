@@ -3,7 +3,8 @@
 # lesson with `dtr-launch lesson --boards netns`, the base board's link cut for 3 s, and the
 # budgets asserted from the run folder's summary.json:
 #   - the servo stops on its own within its command deadline + one cycle (config/joint_servo.yaml);
-#   - no write() blocks for more than 5 ms on any board (when the components report it);
+#   - no write() blocks for more than 5 ms on any board, from the cut to the end (every
+#     component's health: write_block_period_ms, write_block_max_ms);
 #   - the base board's data reaches the operator again within 2 s of the link's return;
 #   - the servo's stop clears only after the operator's reset, and the lesson goes on.
 # The namespaces, the bridge and the addresses are made by the launcher and removed by it;
@@ -31,9 +32,22 @@ cleanup() {
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
+# DTR_TEST_DOMAIN: the DDS domain inside the namespaces (default 0; they are private anyway).
 "$LAUNCH" lesson --boards netns --figures 4 --cut-link base@6:3 --out "$TMP/run" --students-dir "$TMP/students" \
-  --no-report --timeout 150 > "$TMP/out.txt" 2>&1 &
+  --no-report --timeout 150 --domain "${DTR_TEST_DOMAIN:-0}" > "$TMP/out.txt" 2>&1 &
 PID=$!
+# Real-time (SCHED_FIFO) dtr processes of another run in the machine's own namespace (ours are
+# in dtr$PID-*): they share the cores with this lesson, and its write() and stop figures with
+# them (printed with a failure, not excused).
+ROOTNS=$(readlink /proc/1/ns/net)
+( n=0; while kill -0 $PID 2>/dev/null; do
+    c=0
+    for p in $(ps -eo pid=,cls=,comm= | awk '$2=="FF" && $3 ~ /^dtr-/ {print $1}'); do
+      [ "$(readlink /proc/$p/ns/net 2>/dev/null)" = "$ROOTNS" ] && c=$((c+1))
+    done
+    [ $c -gt $n ] && n=$c && echo $n > "$TMP/foreign_rt"
+    sleep 1
+  done ) &
 wait $PID
 RC=$?
 tail -n 12 "$TMP/out.txt"
@@ -41,7 +55,7 @@ if [ ! -f "$TMP/run/summary.json" ]; then echo "FAIL: dtr-launch lesson --boards
 [ $RC != 0 ] && echo "note: dtr-launch lesson exited with $RC (an overloaded machine's stops: judged on the budgets below)"
 left=$(ip netns list | awk '{print $1}' | grep "^dtr$PID-" || true)
 if [ -n "$left" ]; then echo "FAIL: the launcher left namespaces: $left"; exit 1; fi
-python3 - "$TMP/run/summary.json" "$SRC/config/joint_servo.yaml" <<'PY'
+python3 - "$TMP/run/summary.json" "$SRC/config/joint_servo.yaml" "$(cat "$TMP/foreign_rt" 2>/dev/null || echo 0)" <<'PY'
 import json, re, sys
 s = json.load(open(sys.argv[1]))
 servo = open(sys.argv[2]).read()
@@ -49,6 +63,9 @@ timeout_ms = float(re.search(r"^\s+timeout_s:\s*([0-9.]+)", servo, re.M).group(1
 cycle_ms = 1e3 / float(re.search(r"^cycle_hz:\s*([0-9.]+)", servo, re.M).group(1))
 fail = []
 print("boards:", [(b["name"], b["address"], b["processes"]) for b in s["boards"]])
+print("longest write() since start (ms):", s["write_block_max_ms"])
+for name in ["sim", "joint_servo", "ft_sensor", "leg_tracker", "admittance", "recorder", "coach", "face"]:
+    if name not in s["write_block_max_ms"]: fail.append("no write_block_max_ms from %s" % name)
 if [b["name"] for b in s["boards"]] != ["base", "control", "head"]: fail.append("boards: %s" % s["boards"])
 if not s["lesson_ended"]:
     print("note: the lesson did not end (%d of 4 figures scored, %d stops): an overloaded machine" % (s["figures_scored"], s["stops"]))
@@ -61,9 +78,10 @@ for c in cuts:
     if c["stop_latency_ms"] is None: fail.append("no stop of the servo seen")
     elif c["stop_latency_ms"] > timeout_ms + cycle_ms:
         fail.append("servo stop %.0f ms after its last command > %.0f + %.0f ms" % (c["stop_latency_ms"], timeout_ms, cycle_ms))
-    if c["max_write_block_ms"] is None:
-        print("note: the components do not report write_block_max_ms: the write() budget is not checked")
-    elif c["max_write_block_ms"] > 5.0: fail.append("a write() blocked %.1f ms > 5 ms" % c["max_write_block_ms"])
+    if c["max_write_block_ms"] is None: fail.append("no component reported write_block_max_ms (health)")
+    elif c["max_write_block_ms"] > 5.0:
+        fail.append("a write() blocked %.1f ms > 5 ms (%s; since start: %s)"
+                    % (c["max_write_block_ms"], c["max_write_block_component"], s["write_block_max_ms"]))
     if c["rediscovery_s"] is None or c["rediscovery_s"] > 2.0: fail.append("data again after %s s (budget 2 s)" % c["rediscovery_s"])
     if c["reset_after_s"] is None: fail.append("no operator reset after the link came back")
     if c["cleared_after_s"] is None: fail.append("the servo's stop never cleared")
@@ -71,5 +89,8 @@ for c in cuts:
         fail.append("the servo resumed %.2f s after the heal, before the operator's reset (%.2f s)" % (c["cleared_after_s"], c["reset_after_s"]))
     if not c["resumed"]: fail.append("the lesson did not resume after the reset")
 for f in fail: print("FAIL:", f)
+if fail and int(sys.argv[3]) > 0:
+    print("note: up to %s real-time dtr processes of another run (outside these namespaces) shared the "
+          "machine's cores during this one" % sys.argv[3])
 sys.exit(1 if fail else 0)
 PY
