@@ -36,13 +36,13 @@ trap 'exit 130' INT TERM
 "$LAUNCH" lesson --boards netns --figures 4 --cut-link base@6:3 --out "$TMP/run" --students-dir "$TMP/students" \
   --no-report --timeout 150 --domain "${DTR_TEST_DOMAIN:-0}" > "$TMP/out.txt" 2>&1 &
 PID=$!
-# Real-time (SCHED_FIFO) dtr processes of another run in the machine's own namespace (ours are
-# in dtr$PID-*): they share the cores with this lesson, and its write() and stop figures with
-# them (printed with a failure, not excused).
-ROOTNS=$(readlink /proc/1/ns/net)
+# Real-time (SCHED_FIFO/RR) processes of another run in the machine's own namespace (ours are
+# in dtr$PID-*; kernel threads left out): they share the cores with this lesson, and its
+# write() and stop figures with them (printed with a failure, not excused).
+ROOTNS=$(readlink /proc/$$/ns/net)   # this script runs in the machine's own namespace
 ( n=0; while kill -0 $PID 2>/dev/null; do
     c=0
-    for p in $(ps -eo pid=,cls=,comm= | awk '$2=="FF" && $3 ~ /^dtr-/ {print $1}'); do
+    for p in $(ps -eo pid=,ppid=,cls= | awk '($3=="FF" || $3=="RR") && $1 != 2 && $2 != 2 {print $1}'); do
       [ "$(readlink /proc/$p/ns/net 2>/dev/null)" = "$ROOTNS" ] && c=$((c+1))
     done
     [ $c -gt $n ] && n=$c && echo $n > "$TMP/foreign_rt"
@@ -90,7 +90,7 @@ for c in cuts:
     if not c["resumed"]: fail.append("the lesson did not resume after the reset")
 for f in fail: print("FAIL:", f)
 if fail and int(sys.argv[3]) > 0:
-    print("note: up to %s real-time dtr processes of another run (outside these namespaces) shared the "
-          "machine's cores during this one" % sys.argv[3])
+    print("note: up to %s real-time processes of another run (outside these namespaces) shared the "
+          "machine's cores with this lesson" % sys.argv[3])
 sys.exit(1 if fail else 0)
 PY
