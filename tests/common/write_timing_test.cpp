@@ -78,6 +78,37 @@ TEST(WriteTiming, HealthReportsTheParticipantsWriteDurations) {
   EXPECT_LT(period, 500.0) << "the period restarted at the previous report";
 }
 
+// The two common counters leave MAX_COUNTERS - 2 to a component; a report with all of them, each
+// name at its 31-character bound, fits the type (sequence<Counter, MAX_COUNTERS>) and arrives.
+TEST(WriteTiming, AHealthReportWithEveryCounterArrives) {
+  DdsOptions o;
+  o.domain = test_domain();
+  o.qos_file = std::string(DTR_CONFIG_DIR) + "/qos/loopback.xml";
+  o.name = "write_timing_full";
+  Participant p(o);
+  auto reader = p.make_reader<msg::Health>(topics::kHealth);
+  HealthReporter health(p, "write_timing_full", 10.0);
+  for (std::size_t k = 2; k < msg::MAX_COUNTERS; ++k) {
+    std::string name = "counter_" + std::to_string(k);
+    name.resize(31, 'x');
+    health.set_counter(health.add_counter(name), static_cast<double>(k));
+  }
+  EXPECT_THROW(health.add_counter("one_too_many"), DdsError);
+  ASSERT_TRUE(reader.wait_for_writers(1, std::chrono::seconds(10)));
+  msg::Health h;
+  bool got = false;
+  for (int i = 0; i < 200 && !got; ++i) {
+    health.maybe_publish(wall_time_ns(), true);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    while (reader.take(h))
+      if (h.component_name().to_string() == "write_timing_full") got = true;
+  }
+  ASSERT_TRUE(got) << "no health report of " << msg::MAX_COUNTERS << " counters arrived";
+  ASSERT_EQ(h.counters().size(), static_cast<std::size_t>(msg::MAX_COUNTERS));
+  EXPECT_EQ(h.counters()[0].name().to_string(), "write_block_max_ms");
+  EXPECT_EQ(h.counters()[msg::MAX_COUNTERS - 1].value(), static_cast<double>(msg::MAX_COUNTERS - 1));
+}
+
 // A reliable KEEP_ALL writer of one sample whose reader (KEEP_ALL, one sample) never takes:
 // the reader's history is full from the second sample on, it does not acknowledge, and the
 // writer's write() waits max_blocking_time (100 ms) for room and then fails.

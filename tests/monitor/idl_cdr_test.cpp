@@ -189,6 +189,13 @@ TEST(CdrDecoder, EverySampleOfEveryTypeDecodesToItsValues) {
   if (!h.counters().empty()) {
     EXPECT_EQ(v.find("counters[0].name")->as_string(), h.counters()[0].name().to_string());
   }
+  // A component may report MAX_COUNTERS counters (HealthReporter's two and its own): the
+  // sequence's bound in the IDL is MAX_COUNTERS, so the generic decoder takes them all.
+  h.counters().resize(msg::MAX_COUNTERS);
+  for (std::size_t k = 0; k < h.counters().size(); ++k) h.counters()[k].name("c" + std::to_string(k));
+  ASSERT_TRUE(serialize_payload(h, b));
+  ASSERT_EQ(reg.decoder().decode("dtr::msg::Health", b.data(), b.size(), v), "");
+  EXPECT_EQ(v.find("counters")->items().size(), static_cast<std::size_t>(msg::MAX_COUNTERS));
 }
 
 TEST(CdrDecoder, BigEndianPayloadsDecodeToo) {
