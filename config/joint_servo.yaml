@@ -9,7 +9,7 @@ buses:                      # default addresses; --bus overrides them in order
 
 master:
   node_id: 127              # node id of the master's heartbeat (0x700 + id)
-  heartbeat_ms: 50          # master heartbeat period (> 0: the drives watch it, 0x1016)
+  heartbeat_ms: 4           # master heartbeat period, sent from the cycle (every cycle at 250 Hz; the drives watch it, 0x1016)
 
 drives:
   mode: csv                 # csv (0x6060 = 9, velocity targets) or cst (10, torque targets)
@@ -18,13 +18,15 @@ drives:
   product_code: 0x00000402  # 0x1018:02, checked at boot
   heartbeat_ms: 100         # 0x1017 written into each drive
   heartbeat_timeout_ms: 350 # the master declares a drive lost after this
-  master_timeout_ms: 250    # 0x1016:01 in each drive: its consumer of the master heartbeat
+  master_timeout_ms: 20     # 0x1016:01 in each drive: its consumer of the master heartbeat (5 heartbeats = the command deadline; docs/joint_servo.md)
   # The drives' own reactions (docs/joint_servo.md "Drive reactions"), written at boot and
   # read back: a dead master or a fault must leave the axes stopped by the drives themselves.
   abort_connection_option: 3 # 0x6007 on a lost master: 3 = quick stop (1 = fault)
   quick_stop_option: 6      # 0x605A: 6 = quick-stop ramp (0x6085), stay in quick stop active
   fault_reaction_option: 1  # 0x605E: 1 = slow-down ramp (0x6084) (2 = quick-stop ramp)
   tpdo_timeout_cycles: 5    # missing TPDOs for this many SYNC cycles = drive lost
+  stale_feedback_cycles: 5  # position and velocity actual bit-for-bit unchanged for this many cycles
+  stale_feedback_velocity: 0.02 # while the axis is commanded or measured above this (rad/s, m/s): stop
 
 boot:
   bootup_timeout_s: 2.0     # NMT reset -> boot-up message

@@ -158,6 +158,17 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
+    <!-- A dtr_latched topic read without its history (the servo's reader of the operator's
+         requests: a replayed RESET must not release the stop a restarted servo starts with). -->
+    <data_reader profile_name="dtr_latched_volatile">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
     <!-- Lesson events: every beat matters, reliable with a deeper history. -->
     <data_writer profile_name="dtr_events">
       <qos>

@@ -96,25 +96,26 @@ TEST(JointServoConfig, BusLoadOfTheDefaultConfiguration) {
   // SYNC 55 + 7 drives x (RPDO 6 bytes + 2 TPDOs of 6 bytes) x 115 bits = 2470 bits/cycle.
   EXPECT_EQ(load.frames_per_cycle(), 22);
   EXPECT_EQ(load.bits_per_cycle(), 2470);
-  // 2470 x 250 + 7 x 65 / 0.1 + 65 / 0.05 = 617,500 + 4,550 + 1,300 = 623,350 bit/s.
-  EXPECT_NEAR(load.load(), 0.62335, 1e-9);
+  // 2470 x 250 + 7 x 65 / 0.1 + 65 / 0.004 = 617,500 + 4,550 + 16,250 = 638,300 bit/s (the
+  // master heartbeat every cycle).
+  EXPECT_NEAR(load.load(), 0.6383, 1e-9);
   const auto lines = check_bus_load(c, kPath);
   ASSERT_EQ(lines.size(), 1u);
   EXPECT_NE(lines[0].find("22 frames/cycle"), std::string::npos) << lines[0];
-  EXPECT_NE(lines[0].find("load 62.3 %"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("load 63.8 %"), std::string::npos) << lines[0];
 }
 
 TEST(JointServoConfig, ALoadAboveTheCeilingIsRefused) {
   JointServoConfig c = JointServoConfig::load(kPath);
   c.cycle_hz = 1000;
-  // 2470 x 1000 + 5850 = 2,475,850 bit/s = 247.6 %.
+  // 2470 x 1000 + 4550 + 16250 = 2,490,800 bit/s = 249.1 %.
   try {
     check_bus_load(c, kPath);
     FAIL() << "accepted a 247 % bus load";
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("bus 0"), std::string::npos) << m;
-    EXPECT_NE(m.find("247.6 %"), std::string::npos) << m;
+    EXPECT_NE(m.find("249.1 %"), std::string::npos) << m;
     EXPECT_NE(m.find("ceiling of 70 %"), std::string::npos) << m;
   }
 }
@@ -125,14 +126,16 @@ TEST(JointServoConfig, TwoBusesAreAConfigurationNotACodeChange) {
   for (std::size_t i = 3; i < 7; ++i) c.axes[i].bus = 1;
   c.cycle_hz = 400;
   c.validate("<test>");
-  // Bus 0 (3 wheels): 55 + 9 x 115 = 1090 bits; x 400 = 436,000 + 3 x 650 + 1300 = 439,250.
+  // Bus 0 (3 wheels): 55 + 9 x 115 = 1090 bits; x 400 = 436,000 + 3 x 650 + 16,250 = 454,200.
   EXPECT_EQ(c.bus_load(0).bits_per_cycle(), 1090);
-  EXPECT_NEAR(c.bus_load(0).load(), 0.43925, 1e-9);
-  // Bus 1 (q1..q4): 55 + 12 x 115 = 1435 bits; x 400 = 574,000 + 4 x 650 + 1300 = 577,900.
+  EXPECT_NEAR(c.bus_load(0).load(), 0.4542, 1e-9);
+  // Bus 1 (q1..q4): 55 + 12 x 115 = 1435 bits; x 400 = 574,000 + 4 x 650 + 16,250 = 592,850.
   EXPECT_EQ(c.bus_load(1).bits_per_cycle(), 1435);
-  EXPECT_NEAR(c.bus_load(1).load(), 0.5779, 1e-9);
+  EXPECT_NEAR(c.bus_load(1).load(), 0.59285, 1e-9);
+  // The 4 ms heartbeat at 2.5 ms cycles: gaps of 2.5 and 5 ms, the longest 5 ms.
+  EXPECT_DOUBLE_EQ(c.master_heartbeat_period_ms(), 5.0);
   EXPECT_EQ(check_bus_load(c, "<test>").size(), 2u);
-  // 400 Hz on one bus would be 2470 x 400 + 5850 = 993,850 = 99.4 %: refused.
+  // 400 Hz on one bus would be 2470 x 400 + 20,800 = 1,008,800 = 100.9 %: refused.
   JointServoConfig one = JointServoConfig::load(kPath);
   one.cycle_hz = 400;
   EXPECT_THROW(check_bus_load(one, "<test>"), std::runtime_error);
@@ -238,10 +241,24 @@ TEST(JointServoConfig, TheDriveReactionsAreRampsOrRefused) {
   EXPECT_NE(e.find("0x6085"), std::string::npos) << e;
   e = error_of(replaced("slow_down_deceleration: 8.0}", "slow_down_deceleration: 30000.0}"));  // > 2^32 units
   EXPECT_NE(e.find("axes[4].slow_down_deceleration"), std::string::npos) << e;
-  e = error_of(replaced("master_timeout_ms: 250", "master_timeout_ms: 0"));
+  e = error_of(replaced("master_timeout_ms: 20 ", "master_timeout_ms: 0 "));
   EXPECT_NE(e.find("drives.master_timeout_ms"), std::string::npos) << e;
   EXPECT_NE(e.find("dead master"), std::string::npos) << e;
-  e = error_of(replaced("  heartbeat_ms: 50", "  heartbeat_ms: 0"));
+  // Fewer than 3 heartbeat periods: one lost heartbeat frame would stop the robot.
+  e = error_of(replaced("master_timeout_ms: 20 ", "master_timeout_ms: 11 "));
+  EXPECT_NE(e.find("drives.master_timeout_ms"), std::string::npos) << e;
+  EXPECT_NE(e.find("at least 3 master heartbeat periods (3 x 4.0"), std::string::npos) << e;
+  EXPECT_TRUE(error_of(replaced("master_timeout_ms: 20 ", "master_timeout_ms: 12 ")).empty());
+  // A heartbeat period between cycles counts as the next whole cycle: 5 ms -> 8 ms, 3 x 8 = 24.
+  e = error_of(replaced("  heartbeat_ms: 4 ", "  heartbeat_ms: 5 "));
+  EXPECT_NE(e.find("3 x 8.0"), std::string::npos) << e;
+  // The stale-feedback check: a window in which an encoder may legitimately not tick is refused.
+  e = error_of(replaced("stale_feedback_velocity: 0.02", "stale_feedback_velocity: 0.001"));
+  EXPECT_NE(e.find("drives.stale_feedback_velocity"), std::string::npos) << e;
+  EXPECT_NE(e.find("wheel_1"), std::string::npos) << e;
+  e = error_of(replaced("stale_feedback_cycles: 5", "stale_feedback_cycles: 1"));
+  EXPECT_NE(e.find("drives.stale_feedback_cycles"), std::string::npos) << e;
+  e = error_of(replaced("  heartbeat_ms: 4 ", "  heartbeat_ms: 0 "));
   EXPECT_NE(e.find("master.heartbeat_ms"), std::string::npos) << e;
   e = error_of(replaced(", slow_down_deceleration: 6.0}", "}"));
   EXPECT_NE(e.find("slow_down_deceleration"), std::string::npos) << e;

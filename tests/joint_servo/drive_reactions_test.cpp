@@ -57,7 +57,7 @@ TEST(DriveReactions, BootWritesEachReactionAndReadsItBack) {
     EXPECT_EQ(object(d, od::kFaultReactionOption), 1) << "slow-down ramp";
     EXPECT_EQ(object(d, od::kQuickStopDeceleration), std::llround(a.quick_stop_deceleration * a.velocity_counts_per_unit));
     EXPECT_EQ(object(d, od::kProfileDeceleration), std::llround(a.slow_down_deceleration * a.velocity_counts_per_unit));
-    EXPECT_EQ(object(d, od::kConsumerHeartbeat, 1), (127 << 16) | 250);
+    EXPECT_EQ(object(d, od::kConsumerHeartbeat, 1), (127 << 16) | 20) << "5 master heartbeats of 4 ms";
   }
   // Shipped values, by hand: wheel 40 rad/s^2 x 100000 = 4,000,000; q1 3 m/s^2 x 4,000,000.
   EXPECT_EQ(object(h.drives.drive(0), od::kQuickStopDeceleration), 4000000);
@@ -140,7 +140,8 @@ TEST(DriveReactions, ADriveWithTwoRpdosAndTwoTpdosIsANormalDrive) {
   EXPECT_TRUE(has_event(h, ServoEvent::Level::kInfo, "q2 (bus 0, node 5): RPDO3 disable skipped"));
   EXPECT_TRUE(has_event(h, ServoEvent::Level::kInfo, "TPDO4 disable skipped: the drive has no 0x1803:01 (abort 0x06020000)"));
   EXPECT_EQ(count_events(h, ServoEvent::Level::kError), 0);
-  EXPECT_TRUE(h.stops.empty());
+  ASSERT_EQ(h.stops.size(), 1u);  // the CLEAR_OWN of the enable after the start's reset
+  EXPECT_EQ(h.stops[0].command, msg::STOP_CMD_CLEAR_OWN);
 }
 
 TEST(DriveReactions, APdoTheConfigurationMapsMustExist) {

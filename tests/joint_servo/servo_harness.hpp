@@ -149,8 +149,17 @@ struct Harness {
     }
     return true;
   }
-  bool boot_and_enable(double v = 0.0) {
+  // Boot, then the operator's reset (the servo starts stopped until it: ServoMaster); the
+  // start's stop event is dropped from `stops`.
+  bool boot_and_reset() {
     if (!run_until([&] { return booted(); }, 3.0)) return false;
+    reset();
+    exchange();
+    stops.clear();
+    return true;
+  }
+  bool boot_and_enable(double v = 0.0) {
+    if (!boot_and_reset()) return false;
     stream(v);
     return run_until([&] { return master.following(); }, 2.0);
   }

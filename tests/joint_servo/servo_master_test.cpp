@@ -55,13 +55,19 @@ TEST(ServoMaster, BootsConfiguresAndStaysDisabledWithoutCommands) {
     ASSERT_TRUE(d.read_object(0x1600, 2, v));
     EXPECT_EQ(v, 0x60FF0020);
     ASSERT_TRUE(d.read_object(0x1016, 1, v));
-    EXPECT_EQ(v, (127 << 16) | 250);
+    EXPECT_EQ(v, (127 << 16) | 20);
     ASSERT_TRUE(d.read_object(0x1802, 1, v));
     EXPECT_NE(v & canopen::kPdoCobInvalid, 0) << "unused TPDO3 disabled";
     EXPECT_EQ(d.nmt_state(), canopen::NmtState::kOperational);
   }
   EXPECT_GT(h.drives.drive(0).syncs(), 40u);
-  EXPECT_TRUE(h.stops.empty());
+  // It starts stopped until the operator's reset (published, so the controller holds too).
+  ASSERT_EQ(h.stops.size(), 1u);
+  EXPECT_EQ(h.stops[0].command, msg::STOP_CMD_STOP);
+  EXPECT_EQ(h.stops[0].reason, msg::STOP_INTERNAL);
+  EXPECT_NE(std::string(h.stops[0].detail).find("until the operator's reset"), std::string::npos);
+  EXPECT_TRUE(h.master.stopped());
+  EXPECT_EQ(h.master.counters().stops, 0u);
   EXPECT_EQ(h.master.joint_state().drive_state()[3], msg::DRIVE_SWITCH_ON_DISABLED);
 }
 
@@ -104,7 +110,7 @@ TEST(ServoMaster, AnSdoAbortDuringConfigurationFailsTheBootWithTheAbortReason) {
 
 TEST(ServoMaster, EnableSequenceIsOneTransitionPerCycle) {
   Harness h;
-  ASSERT_TRUE(h.run_until([&] { return h.booted(); }, 3.0));
+  ASSERT_TRUE(h.boot_and_reset());
   std::vector<Cia402State> states;
   std::vector<std::uint16_t> controlwords;
   h.on_cycle_frames = [&](const std::vector<CanFrame>& frames) {
@@ -143,8 +149,9 @@ TEST(ServoMaster, CommandsGoOutAsRpdosAndTpdosComeBackAsJointStates) {
   h.velocity = {1.0, -1.0, 0.5, 0.1, 0.2, -0.3, 0.4};
   h.run(0.5);
   ASSERT_TRUE(h.master.following());
-  // One RPDO per drive, then one SYNC, in that order.
-  ASSERT_EQ(cycle.size(), 8u);
+  // One RPDO per drive, then one SYNC, in that order, then the master heartbeat (every cycle).
+  ASSERT_EQ(cycle.size(), 9u);
+  EXPECT_EQ(cycle[8].id, 0x700u + 127u);
   for (std::size_t i = 0; i < 7; ++i) {
     const CanFrame& f = cycle[i];
     EXPECT_EQ(f.id, canopen::rpdo_cob_id(0, static_cast<std::uint8_t>(i + 1)));
@@ -284,7 +291,7 @@ TEST(ServoMaster, NoReEnableUntilResetAndFreshCommands) {
   EXPECT_EQ(h.master.joint_state().error_code()[0], 0);  // EMCY error reset
   ASSERT_FALSE(h.stops.empty());
   EXPECT_EQ(h.stops.back().command, msg::STOP_CMD_CLEAR_OWN);
-  EXPECT_EQ(h.master.counters().resets, 1u);
+  EXPECT_EQ(h.master.counters().resets, 2u);  // the start's and this one
 }
 
 // Only the operator may reset (docs/safety.md): a reset from any other component is refused,
@@ -302,13 +309,13 @@ TEST(ServoMaster, AResetFromAnotherSourceThanTheOperatorIsRefused) {
   h.run(0.5);
   EXPECT_TRUE(h.master.stopped());
   EXPECT_EQ(h.master.counters().resets_refused, 5u);
-  EXPECT_EQ(h.master.counters().resets, 0u);
+  EXPECT_EQ(h.master.counters().resets, 1u);  // + the start's
   bool reported = false;
   for (const auto& e : h.events) reported = reported || contains(e.text, "only the operator may reset");
   EXPECT_TRUE(reported);
   h.reset();
   ASSERT_TRUE(h.run_until([&] { return h.master.following(); }, 1.0));
-  EXPECT_EQ(h.master.counters().resets, 1u);
+  EXPECT_EQ(h.master.counters().resets, 2u);  // + the start's
 }
 
 // The reset acknowledges the stops that came before it: a stop request arriving after it,
@@ -329,7 +336,7 @@ TEST(ServoMaster, AStopRequestAfterTheResetNeedsANewReset) {
   EXPECT_FALSE(h.master.following());
   h.reset();
   ASSERT_TRUE(h.run_until([&] { return h.master.following(); }, 1.0));
-  EXPECT_EQ(h.master.counters().resets, 2u);
+  EXPECT_EQ(h.master.counters().resets, 3u);  // + the start's
 }
 
 // Safety inputs act on arrival: the stamp of a stop request is never read, so a sender whose
@@ -353,7 +360,7 @@ TEST(ServoMaster, StopRequestsActOnArrivalWhateverTheirStamp) {
   h.velocity.fill(0.0);
   h.master.on_stop_request(reset, h.t);
   ASSERT_TRUE(h.run_until([&] { return h.master.following(); }, 1.0));
-  EXPECT_EQ(h.master.counters().resets, 1u);
+  EXPECT_EQ(h.master.counters().resets, 2u);  // + the start's
   EXPECT_EQ(h.master.counters().resets_refused, 0u);
 }
 
@@ -387,9 +394,9 @@ TEST_P(Refusal, ARefusedTransitionStopsWithTheDriveAndState) {
   const RefusalCase c = GetParam();
   Harness h;
   h.drive("wheel_2").refuse(c.command);
-  ASSERT_TRUE(h.run_until([&] { return h.booted(); }, 3.0));
+  ASSERT_TRUE(h.boot_and_reset());
   h.stream(0.0);
-  ASSERT_TRUE(h.run_until([&] { return h.master.stopped(); }, 2.0));
+  ASSERT_TRUE(h.run_until([&] { return h.master.stopped() && h.master.stop_reason() == msg::STOP_DRIVE_FAULT; }, 2.0));
   EXPECT_EQ(h.master.stop_reason(), msg::STOP_DRIVE_FAULT);
   const std::string d = h.master.stop_detail();
   EXPECT_NE(d.find("wheel_2"), std::string::npos) << d;
@@ -444,7 +451,7 @@ TEST(ServoMaster, ADriveGoneSilentIsLostAndReconfiguredAfterTheReset) {
   h.drive("q3").set_silent(false);
   h.reset();
   ASSERT_TRUE(h.run_until([&] { return h.master.following(); }, 3.0));
-  EXPECT_EQ(h.master.counters().resets, 1u);
+  EXPECT_EQ(h.master.counters().resets, 2u);  // + the start's
   EXPECT_TRUE(h.master.axis_online(5));
 }
 

@@ -1,6 +1,7 @@
 #include "dtr/joint_servo/joint_servo_config.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <sstream>
 
@@ -109,6 +110,8 @@ JointServoConfig parse(const ConfigNode& root) {
   c.vendor_id = drives.get<unsigned>("vendor_id");
   c.product_code = drives.get<unsigned>("product_code");
   c.tpdo_timeout_cycles = drives.get<int>("tpdo_timeout_cycles");
+  c.stale_feedback_cycles = drives.get<int>("stale_feedback_cycles");
+  c.stale_feedback_velocity = drives.get<double>("stale_feedback_velocity");
 
   const ConfigNode boot = root.child("boot");
   c.bootup_timeout_s = boot.get<double>("bootup_timeout_s");
@@ -179,6 +182,11 @@ JointServoConfig parse(const ConfigNode& root) {
 
 }  // namespace
 
+double JointServoConfig::master_heartbeat_period_ms() const noexcept {
+  const double cycle_ms = 1000.0 / cycle_hz;
+  return std::ceil(static_cast<double>(master_heartbeat_ms) / cycle_ms - 1e-9) * cycle_ms;
+}
+
 JointServoConfig JointServoConfig::load(const std::string& path) {
   return parse(ConfigNode::load_file(path));
 }
@@ -210,9 +218,15 @@ void JointServoConfig::validate(const std::string& source) const {
   // The drives can only react to a dead master (0x6007) when they watch its heartbeat.
   v.require(master_heartbeat_ms > 0, "master.heartbeat_ms", std::to_string(master_heartbeat_ms),
             "1 to 65535 ms: the drives watch it (0x1016) to stop by themselves when the master dies");
-  v.require(master_timeout_ms > master_heartbeat_ms, "drives.master_timeout_ms", std::to_string(master_timeout_ms),
-            "more than master.heartbeat_ms (" + std::to_string(master_heartbeat_ms) +
-                "); 0 (no watch) would leave the drives running on a dead master's last target");
+  // At least 3 heartbeat periods (whole cycles): one lost heartbeat frame or one late cycle is
+  // no dead master (docs/joint_servo.md "A dead master").
+  const double hb_period = master_heartbeat_period_ms();
+  char hb_text[32];
+  std::snprintf(hb_text, sizeof hb_text, "%.1f", hb_period);
+  v.require(master_timeout_ms >= 3.0 * hb_period - 1e-9, "drives.master_timeout_ms", std::to_string(master_timeout_ms),
+            "at least 3 master heartbeat periods (3 x " + std::string(hb_text) +
+                " ms: master.heartbeat_ms in whole cycles); 0 (no watch) would leave the drives running "
+                "on a dead master's last target");
   // Only reactions that ramp the axes to rest: a dead master or a fault must leave the robot
   // stopped by the drives themselves, not coasting (a partner is coupled to it).
   v.require(quick_stop_option == 1 || quick_stop_option == 2 || quick_stop_option == 5 || quick_stop_option == 6,
@@ -227,6 +241,8 @@ void JointServoConfig::validate(const std::string& source) const {
             "drives.fault_reaction_option", std::to_string(fault_reaction_option),
             "1 (slow-down ramp) or 2 (quick-stop ramp); 0 lets the axes coast");
   v.in_range("drives.tpdo_timeout_cycles", tpdo_timeout_cycles, 1, 1000);
+  v.in_range("drives.stale_feedback_cycles", stale_feedback_cycles, 2, 1000);
+  v.in_interval("drives.stale_feedback_velocity", stale_feedback_velocity, 0.0, false, 1e6, false);
   v.in_interval("boot.bootup_timeout_s", bootup_timeout_s, 0.0, true, 60.0, false);
   v.in_interval("boot.sdo_timeout_s", sdo_timeout_s, 0.0, true, 10.0, false);
   v.in_range("boot.sdo_retries", sdo_retries, 0, 10);
@@ -305,6 +321,13 @@ void JointServoConfig::validate(const std::string& source) const {
     }
     v.require(a.max_torque <= 32.767 * a.rated_torque, k + ".max_torque", std::to_string(a.max_torque),
               "at most 32.767 x rated_torque (int16 per mille)");
+    // The stale-feedback check needs an encoder that ticks at that velocity: at least 10
+    // increments within the window, else a slow axis whose position legitimately did not
+    // change would stop the robot.
+    const double counts = stale_feedback_velocity * a.position_counts_per_unit * stale_feedback_cycles / cycle_hz;
+    v.require(counts >= 10.0, "drives.stale_feedback_velocity", std::to_string(stale_feedback_velocity),
+              "enough for " + k + " (" + a.name + ") to move at least 10 increments in stale_feedback_cycles (" +
+                  std::to_string(counts) + " now): raise it or stale_feedback_cycles");
   }
   v.in_range("commands.resume_max_velocity", resume_max_velocity, 0.0, 1e9);
 }

@@ -32,20 +32,22 @@ void JointServoNode::configure() {
   participant_ = std::make_unique<Participant>(options_.dds(identity::kJointServo));
   command_reader_ = participant_->make_reader<msg::JointCommand>(topics::kJointCommand);
   stop_reader_ = participant_->make_reader<msg::StopRequest>(topics::kStop);
-  operator_reader_ = participant_->make_reader<msg::StopRequest>(topics::kOperatorStop);
+  // Volatile: only the operator's requests sent while this servo runs. The topic is transient
+  // local, and the operator's last request is usually a RESET: replayed to a restarted servo
+  // it would release the stop the servo starts with (a restart would re-enable without a
+  // reset). The operator's standing STOP needs no replay: the servo starts stopped anyway,
+  // and only the operator's next RESET (which also releases that STOP) lets it move.
+  operator_reader_ = participant_->make_reader<msg::StopRequest>(topics::kOperatorStop.name, "dtr_latched_volatile");
   state_writer_ = participant_->make_writer<msg::JointState>(topics::kJointState);
   stop_writer_ = participant_->make_writer<msg::StopRequest>(topics::kStop);
   health_ = std::make_unique<HealthReporter>(*participant_, identity::kJointServo, config_.cycle_hz);
-  // A request a previous run of the servo left standing is withdrawn (docs/safety.md: every
-  // stop source clears its own on start).
-  stop_out_.header().stamp_ns(wall_time_ns());
-  stop_out_.command(msg::STOP_CMD_CLEAR_OWN);
-  stop_out_.reason(msg::STOP_NONE);
-  stop_out_.detail("dtr-joint-servo started");
-  if (const char* e = stop_writer_.write(stop_out_)) spdlog::error("stop request not published: {}", e);
+  // The servo starts stopped until the operator's reset (ServoMaster): its STOP replaces the
+  // request a previous run left standing (docs/safety.md), so the controller holds meanwhile.
+  publish_outputs();
   for (const char* n : {"cycles", "commands", "stops", "tpdo_missed", "emcy", "heartbeats_lost",
                         "bus_errors", "error_passive", "resets", "clamped_targets", "invalid_commands",
-                        "reboots", "tx_frames", "rx_frames", "rx_malformed", "tx_dropped"}) {
+                        "reboots", "tx_frames", "rx_frames", "rx_malformed", "tx_dropped", "stale_feedback",
+                        "master_heartbeats"}) {
     health_slots_.push_back(health_->add_counter(n));
   }
   health_->set_state(msg::LC_INACTIVE);
@@ -208,7 +210,8 @@ int JointServoNode::run() {
                              static_cast<double>(c.resets),        static_cast<double>(c.clamped_targets),
                              static_cast<double>(c.invalid_commands), static_cast<double>(c.reboots),
                              static_cast<double>(tx),              static_cast<double>(rx),
-                             static_cast<double>(bad),             static_cast<double>(dropped)};
+                             static_cast<double>(bad),             static_cast<double>(dropped),
+                             static_cast<double>(c.stale_feedback), static_cast<double>(c.master_heartbeats)};
     for (std::size_t i = 0; i < health_slots_.size(); ++i) health_->set_counter(health_slots_[i], values[i]);
     const LoopStatistics st = loop.statistics();
     if (st.mean_period_s > 0) health_->set_loop_rate(1.0 / st.mean_period_s);

@@ -23,7 +23,11 @@ namespace {
 
 constexpr std::int64_t kMs = 1000000;
 constexpr std::int64_t kBusOffRestartNs = 100 * kMs;   // wait before asking for a restart
-constexpr std::int64_t kShutdownRampNs = 1000 * kMs;   // longest wait for the drives to stop
+// Shutdown: the quick-stop ramp's own time (max_velocity / quick_stop_deceleration) plus this
+// margin at most; an axis below kShutdownRestVelocity (rad/s, m/s) is at rest.
+constexpr double kShutdownRampMarginS = 0.2;
+constexpr const char* kStartStopDetail = "joint_servo started: the drives stay disabled until the operator's reset";
+constexpr double kShutdownRestVelocity = 0.005;
 
 msg::DriveState to_drive_state(Cia402State s) noexcept {
   switch (s) {
@@ -86,6 +90,18 @@ ServoMaster::ServoMaster(const JointServoConfig& config, std::string self_name)
   for (std::size_t n = 0; n < config_.rpdos.size(); ++n) rpdo_maps_[n] = config_.rpdo_mapping(n);
   for (std::size_t n = 0; n < config_.tpdos.size(); ++n) tpdo_maps_[n] = config_.tpdo_mapping(n);
   state_msg_.header().source(self_name_.substr(0, 31));
+  // A servo that starts (the first start, or a restart after a crash or a kill) comes up
+  // stopped: the drives are not enabled into motion until the operator's reset (docs/safety.md,
+  // IEC 60204-1 9.2.5.4: no automatic restart). The stop is published like any other, so the
+  // controller holds too; it is not counted in counters().stops (no event happened).
+  stopped_ = true;
+  stops_.raise_event(msg::STOP_INTERNAL, kStartStopDetail, 0);
+  StopEvent s;
+  s.command = msg::STOP_CMD_STOP;
+  s.reason = msg::STOP_INTERNAL;
+  copy_text(s.detail, sizeof s.detail, kStartStopDetail);
+  stop_events_.push(s);
+  event(ServoEvent::Level::kInfo, "start: stopped until the operator's reset (%s)", kStartStopDetail);
 }
 
 // ---- helpers ------------------------------------------------------------------------------
@@ -586,6 +602,7 @@ void ServoMaster::step(std::int64_t now_ns, std::int64_t wall_ns) noexcept {
       a.tpdo_seen.fill(false);
       if (all) {
         a.missed_cycles = 0;
+        check_feedback(a, now_ns);
         continue;
       }
       ++counters_.tpdo_missed;
@@ -651,6 +668,35 @@ void ServoMaster::step(std::int64_t now_ns, std::int64_t wall_ns) noexcept {
   emit_cycle_frames(now_ns);
   if (sync_sent_) last_sync_wall_ns_ = wall_ns;
   for (std::size_t b = 0; b < tx_.size(); ++b) frames_last_cycle_[b] = tx_[b].size() - frames_last_cycle_[b];
+}
+
+void ServoMaster::check_feedback(Axis& a, std::int64_t now_ns) noexcept {
+  // A moving axis's encoder changes every cycle (the configuration checks that
+  // stale_feedback_velocity moves at least 10 increments in the window), and a velocity
+  // estimate is never bit-for-bit constant while the position does not move. Position AND
+  // velocity actual unchanged for stale_feedback_cycles complete TPDO sets, while the axis is
+  // commanded (CSV) or measured above stale_feedback_velocity, is no measurement: a frozen
+  // encoder or feedback buffer whose TPDOs go on (the controller would act on it blindly).
+  // Only while following: a stopped axis rests, and a drive that is enabling has no command.
+  const bool unchanged = a.have_last_feedback && a.position == a.last_position && a.velocity == a.last_velocity;
+  a.last_position = a.position;
+  a.last_velocity = a.velocity;
+  a.have_last_feedback = true;
+  const bool following = phase_ == Phase::kEnabled && !stopped_ && a.state == Cia402State::kOperationEnabled;
+  const double measured = std::fabs(static_cast<double>(a.velocity) / a.cfg->velocity_counts_per_unit);
+  const double commanded = config_.mode == DriveMode::kCsv ? std::fabs(command_[a.index]) : 0.0;
+  const double moving = std::max(measured, commanded);
+  if (!following || !unchanged || !(moving >= config_.stale_feedback_velocity)) {
+    a.stale_cycles = 0;
+    return;
+  }
+  if (++a.stale_cycles < config_.stale_feedback_cycles) return;
+  a.stale_cycles = 0;
+  ++counters_.stale_feedback;
+  latch(msg::STOP_SENSOR_FAULT, true, now_ns,
+        "%s: feedback frozen: position %lld and velocity %lld unchanged for %d cycles at %.3f commanded, %.3f measured",
+        axis_label(a), static_cast<long long>(a.position), static_cast<long long>(a.velocity),
+        config_.stale_feedback_cycles, commanded, measured);
 }
 
 void ServoMaster::supervise(std::int64_t now_ns) noexcept {
@@ -747,7 +793,9 @@ void ServoMaster::drive_axes(std::int64_t now_ns) noexcept {
                    ? Cia402Goal::kEnabled
                    : Cia402Goal::kQuickStop;
         break;
-      case Phase::kShutdown: goal = Cia402Goal::kDisabled; break;
+      // Shutdown: quick stop until every axis rests, then disable (never disable a moving axis:
+      // without power it coasts into the partner).
+      case Phase::kShutdown: goal = shutdown_stage_ == 0 ? Cia402Goal::kQuickStop : Cia402Goal::kDisabled; break;
       default: goal = Cia402Goal::kDisabled; break;
     }
     const Cia402Step s = next_controlword(a.state, goal, a.controlword);
@@ -817,10 +865,15 @@ void ServoMaster::emit_cycle_frames(std::int64_t now_ns) noexcept {
     for (std::size_t b = 0; b < tx_.size(); ++b) push(static_cast<int>(b), encode_sync());
     sync_sent_ = true;
   }
-  if (config_.master_heartbeat_ms > 0 && now_ns >= next_master_heartbeat_ns_) {
+  // The master heartbeat, from the cycle: a hung or dead servo stops it, and the drives'
+  // consumers (0x1016) stop the axes. Sent on the cycle nearest to its due time (half a cycle
+  // early at most), so that a period of one cycle gives one heartbeat every cycle whatever
+  // the wake-up jitter, and never two heartbeats closer than half a cycle.
+  if (config_.master_heartbeat_ms > 0 && now_ns + cycle_ns_ / 2 >= next_master_heartbeat_ns_) {
     const std::int64_t period = static_cast<std::int64_t>(config_.master_heartbeat_ms) * kMs;
     next_master_heartbeat_ns_ += period;
     if (next_master_heartbeat_ns_ <= now_ns) next_master_heartbeat_ns_ = now_ns + period;
+    ++counters_.master_heartbeats;
     for (std::size_t b = 0; b < tx_.size(); ++b) {
       push(static_cast<int>(b), encode_heartbeat(config_.master_node_id, NmtState::kOperational));
     }
@@ -844,9 +897,35 @@ void ServoMaster::fill_joint_state(std::int64_t wall_ns) noexcept {
 }
 
 void ServoMaster::shutdown_step(std::int64_t now_ns) noexcept {
-  if (shutdown_deadline_ns_ == 0) shutdown_deadline_ns_ = now_ns + kShutdownRampNs;
   switch (shutdown_stage_) {
-    case 0: {  // ramp down and disable
+    case 0: {  // quick stop: every axis ramps to rest on its own 0x6085 ramp, bounded in time
+      if (shutdown_deadline_ns_ == 0) {
+        // The longest ramp from the fastest the axis may go, plus the drive's reaction and the
+        // last TPDOs (docs/joint_servo.md "Shutdown").
+        double ramp_s = 0.0;
+        for (const Axis& a : axes_) {
+          ramp_s = std::max(ramp_s, a.cfg->max_velocity / a.cfg->quick_stop_deceleration);
+        }
+        shutdown_deadline_ns_ = now_ns + static_cast<std::int64_t>((ramp_s + kShutdownRampMarginS) * 1e9);
+      }
+      bool all_rest = true;
+      for (const Axis& a : axes_) {
+        if (!axis_online(a.index) || !a.have_status) continue;
+        const double v = std::fabs(static_cast<double>(a.velocity) / a.cfg->velocity_counts_per_unit);
+        const bool ramping = a.state == Cia402State::kOperationEnabled ||
+                             a.state == Cia402State::kFaultReactionActive ||
+                             (a.state == Cia402State::kQuickStopActive && v > kShutdownRestVelocity);
+        if (ramping) all_rest = false;
+      }
+      if (all_rest || now_ns > shutdown_deadline_ns_) {
+        if (!all_rest) event(ServoEvent::Level::kWarn, "shutdown: not every axis at rest within the quick-stop ramp's time: disabling");
+        shutdown_stage_ = 1;
+        shutdown_deadline_ns_ = now_ns + transition_timeout_ns_;
+        event(ServoEvent::Level::kInfo, "shutdown: the axes are at rest: disable");
+      }
+      break;
+    }
+    case 1: {  // disable (the axes are at rest)
       bool all_disabled = true;
       for (const Axis& a : axes_) {
         if (!axis_online(a.index) || !a.have_status) continue;
@@ -857,7 +936,7 @@ void ServoMaster::shutdown_step(std::int64_t now_ns) noexcept {
       }
       if (all_disabled || now_ns > shutdown_deadline_ns_) {
         if (!all_disabled) event(ServoEvent::Level::kWarn, "shutdown: not every drive disabled in time");
-        shutdown_stage_ = 1;
+        shutdown_stage_ = 2;
         shutdown_deadline_ns_ = now_ns + static_cast<std::int64_t>((config_.sdo_retries + 1) * config_.sdo_timeout_s * 1e9) + 10 * kMs;
         for (Axis& a : axes_) {
           a.sdo.reset();
@@ -868,7 +947,7 @@ void ServoMaster::shutdown_step(std::int64_t now_ns) noexcept {
       }
       break;
     }
-    case 1: {  // stop the drives' consumer of our heartbeat (we are leaving)
+    case 2: {  // stop the drives' consumer of our heartbeat (we are leaving)
       bool busy = false;
       for (Axis& a : axes_) {
         a.sdo.step(now_ns, tx_[static_cast<std::size_t>(a.cfg->bus)]);
@@ -877,7 +956,7 @@ void ServoMaster::shutdown_step(std::int64_t now_ns) noexcept {
       if (!busy || now_ns > shutdown_deadline_ns_) {
         for (Axis& a : axes_) push(a.cfg->bus, encode_nmt(NmtCommand::kEnterPreOperational, a.cfg->node_id));
         sync_enabled_ = false;
-        shutdown_stage_ = 2;
+        shutdown_stage_ = 3;
         shutdown_done_ = true;
         event(ServoEvent::Level::kInfo, "shutdown: drives disabled and pre-operational");
       }

@@ -67,7 +67,9 @@ struct JointServoConfig {
   std::vector<std::string> buses;        // default addresses; --bus overrides in order
 
   std::uint8_t master_node_id = 127;     // node id of the master's heartbeat
-  std::uint16_t master_heartbeat_ms = 50;
+  // Sent from the real-time cycle (a hung servo stops it), so the effective period is a whole
+  // number of cycles: master_heartbeat_period_ms().
+  std::uint16_t master_heartbeat_ms = 4;
 
   // Drives (the same for all seven).
   DriveMode mode = DriveMode::kCsv;
@@ -76,11 +78,16 @@ struct JointServoConfig {
   std::uint32_t product_code = 0;
   std::uint16_t heartbeat_ms = 100;          // 0x1017 written into each drive
   std::uint16_t heartbeat_timeout_ms = 350;  // master's consumer of each drive
-  std::uint16_t master_timeout_ms = 250;     // 0x1016:01 in the drives (> master_heartbeat_ms)
+  std::uint16_t master_timeout_ms = 20;      // 0x1016:01 in the drives (>= 3 master heartbeat periods)
   std::int16_t quick_stop_option = 6;        // 0x605A: 1, 2, 5 or 6 (a ramp)
   std::int16_t abort_connection_option = 3;  // 0x6007: 1 (fault) or 3 (quick stop) on a lost master
   std::int16_t fault_reaction_option = 1;    // 0x605E: 1 (slow-down ramp) or 2 (quick-stop ramp)
   int tpdo_timeout_cycles = 5;
+  // Plausibility of the feedback (a frozen encoder or feedback buffer whose TPDOs go on):
+  // position and velocity actual bit-for-bit unchanged for stale_feedback_cycles cycles while
+  // the axis is commanded or measured above stale_feedback_velocity (SI) is a stop.
+  int stale_feedback_cycles = 5;
+  double stale_feedback_velocity = 0.02;
 
   // Boot.
   double bootup_timeout_s = 2.0;
@@ -102,6 +109,9 @@ struct JointServoConfig {
   static JointServoConfig load(const std::string& path);
   static JointServoConfig from_string(const std::string& yaml, const std::string& source);
   void validate(const std::string& source) const;
+
+  // The master heartbeat's longest gap: master_heartbeat_ms rounded up to whole cycles (ms).
+  double master_heartbeat_period_ms() const noexcept;
 
   int bus_count() const noexcept { return static_cast<int>(buses.size()); }
   canopen::PdoMapping rpdo_mapping(std::size_t n) const noexcept;

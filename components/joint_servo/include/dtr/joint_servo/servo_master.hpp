@@ -72,6 +72,8 @@ struct ServoCounters {
   std::uint64_t reboots = 0;           // drives configured again at run time
   std::uint64_t tx_overflow = 0;       // frames dropped by a full tx queue
   std::uint64_t implausible_tpdos = 0; // TPDOs dropped for impossible contents (on_tpdo)
+  std::uint64_t stale_feedback = 0;    // stops for feedback frozen while moving (check_feedback)
+  std::uint64_t master_heartbeats = 0; // heartbeats the master produced (per bus: each counts once)
 };
 
 // An actual velocity above this many times the axis's max_velocity is no measurement.
@@ -150,6 +152,11 @@ class ServoMaster {
     bool have_status = false;
     std::array<bool, canopen::kMaxPdos> tpdo_seen{};
     int missed_cycles = 0;
+    // stale feedback: the position and velocity of the last complete TPDO set, and for how
+    // many cycles in a row they did not change while the axis should move
+    std::int64_t last_position = 0, last_velocity = 0;
+    bool have_last_feedback = false;
+    int stale_cycles = 0;
     // CiA 402
     canopen::Cia402State state = canopen::Cia402State::kUnknown;
     std::uint16_t controlword = 0;
@@ -180,6 +187,8 @@ class ServoMaster {
   void on_error_frame(int bus, const canopen::CanFrame& f, std::int64_t now_ns) noexcept;
   // supervision and stops
   void supervise(std::int64_t now_ns) noexcept;
+  // One complete TPDO set of `a` arrived for the last SYNC: is its feedback plausible?
+  void check_feedback(Axis& a, std::int64_t now_ns) noexcept;
   void latch(msg::StopReason reason, bool publish, std::int64_t now_ns, const char* fmt, ...) noexcept
       __attribute__((format(printf, 5, 6)));
   void try_enable(std::int64_t now_ns) noexcept;
