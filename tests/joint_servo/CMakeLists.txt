@@ -13,3 +13,5 @@ dtr_add_test(sim_drives SOURCES sim_drive_test.cpp DEPS dtr::sim_drives
   LABELS joint_servo TIMEOUT 60)
 dtr_add_test(joint_servo_drive_reactions SOURCES drive_reactions_test.cpp
   DEPS dtr::joint_servo_core dtr::sim_drives dtr::testing LABELS joint_servo TIMEOUT 120)
+dtr_add_test(joint_servo_safety_chain SOURCES safety_chain_test.cpp
+  DEPS dtr::joint_servo_core dtr::sim_drives dtr::testing LABELS joint_servo TIMEOUT 120)

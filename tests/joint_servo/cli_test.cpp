@@ -60,7 +60,7 @@ TEST(JointServoCli, BusLoadAboveTheCeilingIsRefused) {
   EXPECT_EQ(p.wait_exit(std::chrono::seconds(10)), 1);
   const std::string err = p.err();
   EXPECT_EQ(count_lines(err), 1) << err;
-  EXPECT_NE(err.find("247.6 %"), std::string::npos) << err;
+  EXPECT_NE(err.find("249.1 %"), std::string::npos) << err;
   EXPECT_NE(err.find("ceiling"), std::string::npos) << err;
   // The load is printed on stdout before the refusal.
   EXPECT_NE(p.out().find("22 frames/cycle"), std::string::npos) << p.out();

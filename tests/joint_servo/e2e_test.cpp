@@ -70,11 +70,15 @@ class Peer {
     return false;
   }
   // Waits for a StopRequest from the servo: STOP_CMD_STOP (active) or CLEAR_OWN.
-  bool wait_servo_stop(bool active, msg::StopRequest& out, std::chrono::milliseconds timeout) {
+  // `start`: the stop the servo starts with (sent at the start and again once booted);
+  // otherwise those are skipped.
+  bool wait_servo_stop(bool active, msg::StopRequest& out, std::chrono::milliseconds timeout, bool start = false) {
     const auto end = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < end) {
       poll();
       for (std::size_t i = seen_stops_; i < servo_stops_.size(); ++i) {
+        const bool is_start = servo_stops_[i].detail().to_string().find("until the operator's reset") != std::string::npos;
+        if (active && is_start != start) continue;
         if ((servo_stops_[i].command() == msg::STOP_CMD_STOP) == active) {
           out = servo_stops_[i];
           seen_stops_ = i + 1;
@@ -173,20 +177,38 @@ TEST(JointServoEndToEnd, CommandsStatesFaultStopResetAndStale) {
       {{"  timeout_s: 0.02", "  timeout_s: 0.25"},
        {"tpdo_timeout_cycles: 5", "tpdo_timeout_cycles: 250"},
        {"heartbeat_timeout_ms: 350", "heartbeat_timeout_ms: 3000"},
-       {"master_timeout_ms: 250", "master_timeout_ms: 3000"},
+       {"master_timeout_ms: 20 ", "master_timeout_ms: 3000 "},
        {"transition_timeout_s: 0.5", "transition_timeout_s: 3.0"}});
 
   Process sim({kSim, "--bus", bus, "--fault-on-signal", "q2:fault", "--log-level", "info"}, tag + "_sim");
+  // The operator's last request is a RESET from before this servo's start (what a restarted
+  // servo finds on the transient-local dtr/safety/operator): it must not enable the drives.
+  Peer peer(domain);
+  peer.set_velocity(0.0);
+  peer.send_reset();
   Process servo({kServo, "--config", cfg, "--bus", bus, "--domain", std::to_string(domain), "--qos", kQos},
                 tag + "_servo");
-  Peer peer(domain);
   auto diag = [&] {
     return "servo " + std::string(servo.running() ? "running" : "exited") + ", stderr:\n" + servo.err() +
            "\nsim " + (sim.running() ? "running" : "exited") + ", stderr:\n" + sim.err();
   };
 
+  // The servo starts stopped (published: STOP_INTERNAL) and, with fresh small commands, stays
+  // stopped: no drive enabled until the operator's reset sent while it runs.
+  msg::StopRequest start_stop;
+  ASSERT_TRUE(peer.wait_servo_stop(true, start_stop, 15s, true)) << diag();
+  EXPECT_NE(start_stop.detail().to_string().find("until the operator's reset"), std::string::npos)
+      << start_stop.detail().to_string();
+  ASSERT_TRUE(peer.wait_state([](const msg::JointState& s) { return all_states(s, msg::DRIVE_SWITCH_ON_DISABLED); },
+                              15s))
+      << diag();
+  EXPECT_FALSE(peer.wait_state([](const msg::JointState& s) {
+    for (auto st : s.drive_state()) if (st == msg::DRIVE_OPERATION_ENABLED) return true;
+    return false;
+  }, 2s)) << "enabled without a reset (the replayed one released it?)\n" << diag();
+  peer.send_reset();
+
   // Commands in (zero first: the servo enables only on small targets), states out.
-  peer.set_velocity(0.0);
   ASSERT_TRUE(peer.wait_state([](const msg::JointState& s) { return all_states(s, msg::DRIVE_OPERATION_ENABLED); },
                               15s))
       << diag();
@@ -331,7 +353,7 @@ TEST(JointServoEndToEnd, AServoKilledInMotionLeavesEveryDriveQuickStoppedByItsel
       {{"  timeout_s: 0.02", "  timeout_s: 0.25"},
        {"tpdo_timeout_cycles: 5", "tpdo_timeout_cycles: 250"},
        {"heartbeat_timeout_ms: 350", "heartbeat_timeout_ms: 3000"},
-       {"master_timeout_ms: 250", "master_timeout_ms: 500"},
+       {"master_timeout_ms: 20 ", "master_timeout_ms: 500 "},
        {"transition_timeout_s: 0.5", "transition_timeout_s: 3.0"}});
   Process sim({kSim, "--bus", bus, "--log-level", "info"}, tag + "_sim");
   Process servo({kServo, "--config", cfg, "--bus", bus, "--domain", std::to_string(domain), "--qos", kQos},
@@ -340,6 +362,13 @@ TEST(JointServoEndToEnd, AServoKilledInMotionLeavesEveryDriveQuickStoppedByItsel
   CanProbe probe(bus);
   auto diag = [&] { return "servo stderr:\n" + servo.err() + "\nsim stderr:\n" + sim.err(); };
   peer.set_velocity(0.0);
+  // The servo starts stopped until the operator's reset.
+  msg::StopRequest start_stop;
+  ASSERT_TRUE(peer.wait_servo_stop(true, start_stop, 15s, true)) << diag();
+  ASSERT_TRUE(peer.wait_state([](const msg::JointState& s) { return all_states(s, msg::DRIVE_SWITCH_ON_DISABLED); },
+                              15s))
+      << diag();
+  peer.send_reset();
   ASSERT_TRUE(peer.wait_state([](const msg::JointState& s) { return all_states(s, msg::DRIVE_OPERATION_ENABLED); },
                               15s))
       << diag();
@@ -353,7 +382,30 @@ TEST(JointServoEndToEnd, AServoKilledInMotionLeavesEveryDriveQuickStoppedByItsel
       },
       5s))
       << diag();
+  // The master heartbeat of the process, heard on the bus for 1 s: one per 4 ms cycle.
   probe.drain();
+  const std::size_t heard_before = probe.heard().size();
+  const auto hb_from = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - hb_from < 1s) {
+    probe.drain();  // (continuously: the socket's buffer holds well under a second of frames)
+    std::this_thread::sleep_for(1ms);
+  }
+  const double hb_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - hb_from).count();
+  std::size_t hb = 0;
+  double hb_gap_ms = 0.0;
+  std::chrono::steady_clock::time_point hb_last{};
+  for (std::size_t i = heard_before; i < probe.heard().size(); ++i) {
+    if (probe.heard()[i].frame.id != 0x77F) continue;
+    if (hb > 0) hb_gap_ms = std::max(hb_gap_ms, std::chrono::duration<double, std::milli>(probe.heard()[i].at - hb_last).count());
+    hb_last = probe.heard()[i].at;
+    ++hb;
+  }
+  std::printf("master heartbeat of dtr-joint-servo on the bus: %zu in %.3f s (%.1f Hz), longest gap %.1f ms\n", hb,
+              hb_s, static_cast<double>(hb) / hb_s, hb_gap_ms);
+  // Every cycle (250 Hz; 20 Hz with the former 50 ms). Not a timing test: this process is not
+  // real-time here, so a loaded machine loses some cycles.
+  EXPECT_GT(static_cast<double>(hb) / hb_s, 125.0) << "master.heartbeat_ms 4: every cycle";
+  EXPECT_LT(static_cast<double>(hb) / hb_s, 260.0);
   const auto killed = std::chrono::steady_clock::now();
   servo.signal(SIGKILL);
   EXPECT_EQ(servo.wait_exit(5s), 128 + SIGKILL);

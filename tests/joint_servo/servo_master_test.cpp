@@ -62,7 +62,9 @@ TEST(ServoMaster, BootsConfiguresAndStaysDisabledWithoutCommands) {
   }
   EXPECT_GT(h.drives.drive(0).syncs(), 40u);
   // It starts stopped until the operator's reset (published, so the controller holds too).
-  ASSERT_EQ(h.stops.size(), 1u);
+  ASSERT_EQ(h.stops.size(), 2u);  // at the start, and again once booted
+  EXPECT_EQ(h.stops[1].command, msg::STOP_CMD_STOP);
+  EXPECT_EQ(h.stops[1].reason, msg::STOP_INTERNAL);
   EXPECT_EQ(h.stops[0].command, msg::STOP_CMD_STOP);
   EXPECT_EQ(h.stops[0].reason, msg::STOP_INTERNAL);
   EXPECT_NE(std::string(h.stops[0].detail).find("until the operator's reset"), std::string::npos);

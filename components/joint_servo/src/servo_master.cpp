@@ -654,6 +654,16 @@ void ServoMaster::step(std::int64_t now_ns, std::int64_t wall_ns) noexcept {
       boot_status_ = BootStatus::kReady;
       phase_ = stopped_ ? Phase::kStopped : Phase::kIdle;
       event(ServoEvent::Level::kInfo, "boot: the 7 drives are configured and operational");
+      if (stopped_ && stops_.own_active() && std::strcmp(stops_.own_detail(), kStartStopDetail) == 0) {
+        // The start's stop again, now that the servo is up: the first one went out before
+        // any reader had matched the new writer, and a transient-local sample written that
+        // early is not always delivered (seen with Fast DDS 2.9 on loopback).
+        StopEvent again;
+        again.command = msg::STOP_CMD_STOP;
+        again.reason = msg::STOP_INTERNAL;
+        copy_text(again.detail, sizeof again.detail, kStartStopDetail);
+        stop_events_.push(again);
+      }
     }
   }
 
@@ -694,9 +704,8 @@ void ServoMaster::check_feedback(Axis& a, std::int64_t now_ns) noexcept {
   a.stale_cycles = 0;
   ++counters_.stale_feedback;
   latch(msg::STOP_SENSOR_FAULT, true, now_ns,
-        "%s: feedback frozen: position %lld and velocity %lld unchanged for %d cycles at %.3f commanded, %.3f measured",
-        axis_label(a), static_cast<long long>(a.position), static_cast<long long>(a.velocity),
-        config_.stale_feedback_cycles, commanded, measured);
+        "%s: feedback frozen (position, velocity unchanged %d cycles; commanded %.2f, measured %.2f)",
+        axis_label(a), config_.stale_feedback_cycles, commanded, measured);
 }
 
 void ServoMaster::supervise(std::int64_t now_ns) noexcept {
