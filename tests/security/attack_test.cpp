@@ -89,7 +89,7 @@ struct World {
     for (auto [from, to] : {std::pair<std::string, std::string>{"  timeout_s: 0.02", "  timeout_s: 0.25"},
                             {"tpdo_timeout_cycles: 5", "tpdo_timeout_cycles: 250"},
                             {"heartbeat_timeout_ms: 350", "heartbeat_timeout_ms: 3000"},
-                            {"master_timeout_ms: 250", "master_timeout_ms: 3000"},
+                            {"master_timeout_ms: 20 ", "master_timeout_ms: 3000 "},
                             {"transition_timeout_s: 0.5", "transition_timeout_s: 3.0"}}) {
       const auto p = c.find(from);
       if (p != std::string::npos) c.replace(p, from.size(), to);
@@ -244,6 +244,26 @@ TEST(SecurityAttack, CommandsOfUnauthenticatedOrUnpermittedParticipantsNeverMove
   Participant monitor(options(dom, "dtr-monitor"));
   StateWatch states(monitor.make_reader<msg::JointState>(topics::kJointState));
   Commander legit(controller.make_writer<msg::JointCommand>(topics::kJointCommand));
+  // The servo starts stopped until the operator's reset (docs/joint_servo.md): the operator
+  // resets once the servo is up (its joint states flow), again every second until enabled.
+  Participant op(options(dom, "operator"));
+  auto op_writer = op.make_writer<msg::StopRequest>(topics::kOperatorStop);
+  auto reset = [&] {
+    msg::StopRequest r;
+    r.header().stamp_ns(wall_time_ns());
+    r.header().source("operator");
+    r.command(msg::STOP_CMD_RESET);
+    r.reason(msg::STOP_OPERATOR);
+    r.detail("reset: security attack test");
+    op_writer.write(r);
+  };
+  for (int i = 0; i < 40; ++i) {
+    if (states.wait([](const msg::JointState& s) {
+          for (auto st : s.drive_state()) if (st != msg::DRIVE_OPERATION_ENABLED) return false;
+          return true;
+        }, 1s)) break;
+    reset();
+  }
   ASSERT_TRUE(states.wait([](const msg::JointState& s) {
     for (auto st : s.drive_state()) if (st != msg::DRIVE_OPERATION_ENABLED) return false;
     return true;
