@@ -165,6 +165,7 @@ int main(int argc, char** argv) {
   PeriodicLoop loop(period_s);
   const std::int64_t boot_deadline = monotonic_ns() + 10'000'000'000LL;
   int cycle = 0;
+  bool reset_sent = false;
   while (cycle < cycles) {
     const std::int64_t now = loop.wait_next();
     CanFrame f;
@@ -199,6 +200,16 @@ int main(int argc, char** argv) {
     const std::int64_t take_ns = monotonic_ns();
     if (fresh) master.on_command(command, take_ns);
     master.step(take_ns, take_ns);
+    if (!reset_sent && master.boot_status() == joint_servo::BootStatus::kReady) {
+      // The servo starts stopped until the operator's reset: the bench is the operator.
+      msg::StopRequest r;
+      r.header().source("operator");
+      r.command(msg::STOP_CMD_RESET);
+      r.reason(msg::STOP_OPERATOR);
+      r.detail("reset: bench");
+      master.on_stop_request(r, take_ns);
+      reset_sent = true;
+    }
     bool rpdo_written = false;
     FrameQueue& q = master.tx(0);
     while (q.pop(f)) {
