@@ -21,6 +21,8 @@ drives:
   master_timeout_ms: 250    # 0x1016:01 in each drive: it faults when the master is silent
   quick_stop_option: 6      # 0x605A: 6 = quick-stop ramp, stay in quick stop active
   tpdo_timeout_cycles: 5    # missing TPDOs for this many SYNC cycles = drive lost
+  stale_feedback_cycles: 5
+  stale_feedback_velocity: 0.02
 
 boot:
   bootup_timeout_s: 2.0     # NMT reset -> boot-up message
