@@ -212,6 +212,14 @@ class DriveBench {
       std::this_thread::sleep_for(1ms);
     }
   }
+  // One simulator step at simulated time `t` (monotonic), without waiting: a catch-up burst.
+  void step_at(std::int64_t t) {
+    device_->before_step(t, command_);
+    device_->after_step(t, world_);
+    device_->apply_faults(t, faults_);
+    canopen::CanFrame f;
+    while (master_.receive(f) == canopen::TransportStatus::kOk) seen_.push_back(f);
+  }
   void send(const canopen::CanFrame& f) { ASSERT_EQ(master_.send(f), canopen::TransportStatus::kOk); }
   // The first frame with this id seen after `from`.
   const canopen::CanFrame* find(std::uint32_t id, std::size_t from = 0) const {
@@ -330,6 +338,45 @@ TEST(SimWiring, DrivesFollowTheCia402StateMachineAndFeedThePhysics) {
   EXPECT_TRUE(b.sdo_write(0x6040, 0, 0x00, 2));
   EXPECT_TRUE(b.sdo_write(0x6040, 0, 0x80, 2));
   EXPECT_EQ(b.sdo_read(0x6041, 0) & 0x4F, 0x40);
+}
+
+// Issue 15: a simulator that fell behind real time catches up in a burst of steps; the frames
+// sent meanwhile reach the drives at the step of their send time, not all at the burst's first
+// step (the drive's 20 ms consumer of the master heartbeat would then trip although the master
+// sent every 4 ms).
+TEST(SimWiring, ACatchUpBurstDeliversTheFramesAtTheirSendTime) {
+  if (!have_drive_devices()) GTEST_SKIP() << "components/sim_drives is not in this build";
+  DriveBench b(config());
+  b.pump(30);
+  ASSERT_TRUE(b.sdo_write(0x1016, 1, (127u << 16) | 20u, 4));  // what the servo writes
+  const canopen::CanFrame hb = canopen::CanFrame::make(0x77F, {0x05});  // master, operational
+  for (int i = 0; i < 10; ++i) {
+    b.send(hb);
+    b.pump(4);
+  }
+  auto tripped = [&](std::size_t from) {
+    for (std::size_t i = from; i < b.seen_.size(); ++i)
+      if (b.seen_[i].id == 0x081 && canopen::get_u16(&b.seen_[i].data[0]) == 0x8130) return true;
+    return false;
+  };
+  const std::size_t mark = b.seen_.size();
+  ASSERT_FALSE(tripped(0));
+  // The simulator does not run for 30 ms; the master's heartbeat goes on every 4 ms.
+  const std::int64_t stalled_at = monotonic_ns();
+  for (int i = 0; i < 8; ++i) {
+    b.send(hb);
+    std::this_thread::sleep_for(4ms);
+  }
+  // The burst: one step per simulated millisecond up to now, as fast as it can.
+  for (std::int64_t t = stalled_at; t <= monotonic_ns(); t += 1000000) b.step_at(t);
+  for (int i = 0; i < 10; ++i) {
+    b.send(hb);
+    b.pump(4);
+  }
+  EXPECT_FALSE(tripped(mark)) << "the drive's heartbeat consumer tripped in the catch-up burst";
+  // And it does trip when the heartbeat really stops (30 ms without one).
+  b.pump(40);
+  EXPECT_TRUE(tripped(mark)) << "the consumer (20 ms) did not trip without heartbeats";
 }
 
 TEST(SimWiring, StaleFeedbackFreezesTheTpdoObjectsAndASilentDriveSendsNothing) {

@@ -11,7 +11,10 @@
 
 #include "dtr/canopen/bus_address.hpp"
 #include "dtr/canopen/can_transport.hpp"
+#include "dtr/canopen/udp_multicast_transport.hpp"
 #include "dtr/common/config.hpp"
+#include "dtr/common/dds.hpp"
+#include "dtr/common/periodic_loop.hpp"
 #include "dtr/sim_drives/sim_drive_bus.hpp"
 #include "dtr/sim_drives/sim_drive_config.hpp"
 
@@ -41,6 +44,8 @@ class DriveDevices final : public EmulatedDevice {
       buses_[b].address = cfg.buses[b];
       buses_[b].transport = canopen::open_transport(canopen::BusAddress::parse(cfg.buses[b]));
       buses_[b].drives = std::make_unique<sim_drives::SimDriveBus>(on_bus, seed + b);
+      buses_[b].udp = dynamic_cast<canopen::UdpMulticastTransport*>(buses_[b].transport.get());
+      buses_[b].pending.resize(kPending);
     }
     for (std::size_t a = 0; a < kAxisNames.size(); ++a) {
       for (Bus& b : buses_) {
@@ -56,7 +61,17 @@ class DriveDevices final : public EmulatedDevice {
   }
   const char* name() const noexcept override { return "drives"; }
 
+  // Frames reach the drives at the simulated time they were sent, not when the simulator
+  // happens to read them: when dtr-sim falls behind real time it catches up in a burst of
+  // steps, and a burst's first step finds every frame sent meanwhile. Delivered all at that
+  // step, the drives' consumer of the master heartbeat (0x1016) would see the heartbeats up
+  // to 20 ms early and trip although the master was on time; a real drive has no such clock.
+  // The virtual bus carries the sender's send time (python-can's timestamp, wall clock, this
+  // machine); a frame is delivered at the first step at or after it (never later than when it
+  // was read: a frame cannot come from the future). `now_ns` is on the monotonic clock.
   void before_step(std::int64_t now_ns, DriveCommand& command) noexcept override {
+    const std::int64_t mono = monotonic_ns();
+    const std::int64_t wall_to_mono = mono - wall_time_ns();
     for (Bus& b : buses_) {
       CanFrame f;
       for (int guard = 0; guard < 4096; ++guard) {
@@ -67,7 +82,23 @@ class DriveDevices final : public EmulatedDevice {
           break;
         }
         if (st == TransportStatus::kMalformed) continue;
-        b.drives->on_frame(f, now_ns);
+        std::int64_t due = now_ns;
+        if (b.udp != nullptr) {
+          const double sent = b.udp->last_timestamp();  // s, wall clock
+          if (sent > 0.0 && sent < 1e11) due = std::min(mono, static_cast<std::int64_t>(sent * 1e9) + wall_to_mono);
+        }
+        if (b.count == kPending) {  // full: deliver the oldest now
+          b.drives->on_frame(b.pending[b.head].frame, now_ns);
+          b.head = (b.head + 1) % kPending;
+          --b.count;
+        }
+        b.pending[(b.head + b.count) % kPending] = Pending{due, f};
+        ++b.count;
+      }
+      while (b.count > 0 && b.pending[b.head].due <= now_ns) {
+        b.drives->on_frame(b.pending[b.head].frame, now_ns);
+        b.head = (b.head + 1) % kPending;
+        --b.count;
       }
       b.drives->step(now_ns);
       flush(b);
@@ -117,10 +148,18 @@ class DriveDevices final : public EmulatedDevice {
   std::uint64_t errors() const noexcept override { return errors_; }
 
  private:
+  struct Pending {
+    std::int64_t due = 0;  // the simulated (monotonic) time it was sent
+    CanFrame frame;
+  };
+  static constexpr std::size_t kPending = 8192;  // > 1 s of the bus's frames
   struct Bus {
     std::string address;
     std::unique_ptr<canopen::CanTransport> transport;
     std::unique_ptr<sim_drives::SimDriveBus> drives;
+    canopen::UdpMulticastTransport* udp = nullptr;  // the virtual bus: frames carry their send time
+    std::vector<Pending> pending;                    // a ring, in arrival order
+    std::size_t head = 0, count = 0;
   };
   struct Axis {
     Bus* bus = nullptr;
