@@ -38,10 +38,10 @@ const std::string kQos = std::string(DTR_CONFIG_DIR) + "/qos/loopback.xml";
 
 class Peer {
  public:
-  explicit Peer(int domain) {
+  explicit Peer(int domain, const std::string& qos = kQos) {
     DdsOptions o;
     o.domain = domain;
-    o.qos_file = kQos;
+    o.qos_file = qos;
     o.name = "e2e_peer";
     participant_ = std::make_unique<Participant>(o);
     commands_ = participant_->make_writer<msg::JointCommand>(topics::kJointCommand);
@@ -97,6 +97,20 @@ class Peer {
     r.reason(msg::STOP_OPERATOR);
     r.detail("reset: e2e test");
     ASSERT_EQ(operator_writer_.write(r), nullptr);
+  }
+  // The operator's reset, again every second until every drive is enabled: the servo reads the
+  // operator's topic volatile, so a reset written before its reader matched ours is not seen
+  // (what the launcher's operator and dtr-monitor, which waits for the match, do too).
+  bool reset_until_enabled(std::chrono::milliseconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      send_reset();
+      if (wait_state([](const msg::JointState& s) {
+            for (auto st : s.drive_state()) if (st != msg::DRIVE_OPERATION_ENABLED) return false;
+            return true;
+          }, 1000ms)) return true;
+    }
+    return false;
   }
   std::uint64_t states_received() const { return states_received_; }
   double state_rate_hz() const {
@@ -206,12 +220,9 @@ TEST(JointServoEndToEnd, CommandsStatesFaultStopResetAndStale) {
     for (auto st : s.drive_state()) if (st == msg::DRIVE_OPERATION_ENABLED) return true;
     return false;
   }, 2s)) << "enabled without a reset (the replayed one released it?)\n" << diag();
-  peer.send_reset();
 
   // Commands in (zero first: the servo enables only on small targets), states out.
-  ASSERT_TRUE(peer.wait_state([](const msg::JointState& s) { return all_states(s, msg::DRIVE_OPERATION_ENABLED); },
-                              15s))
-      << diag();
+  ASSERT_TRUE(peer.reset_until_enabled(15s)) << diag();
   peer.set_velocity(0.1);
   ASSERT_TRUE(peer.wait_state(
       [](const msg::JointState& s) {
@@ -358,7 +369,17 @@ TEST(JointServoEndToEnd, AServoKilledInMotionLeavesEveryDriveQuickStoppedByItsel
   Process sim({kSim, "--bus", bus, "--log-level", "info"}, tag + "_sim");
   Process servo({kServo, "--config", cfg, "--bus", bus, "--domain", std::to_string(domain), "--qos", kQos},
                 tag + "_servo");
-  Peer peer(domain);
+  // The test's participant on UDP only: a process SIGKILLed while it holds a lock of the
+  // shared-memory transport leaves it locked, and the peer's next send through it threw
+  // boost::interprocess "owner died" here now and then.
+  std::string qos_text = testing::read_file(kQos);
+  const std::string both = "<transport_id>dtr_shm</transport_id>\n          <transport_id>dtr_udp_loopback</transport_id>";
+  const auto at = qos_text.find(both);
+  ASSERT_NE(at, std::string::npos) << "loopback.xml: the userTransports block changed; update this test";
+  qos_text.replace(at, both.size(), "<transport_id>dtr_udp_loopback</transport_id>");
+  const std::string udp_qos = tag + "_udp.xml";
+  std::ofstream(udp_qos) << qos_text;
+  Peer peer(domain, udp_qos);
   CanProbe probe(bus);
   auto diag = [&] { return "servo stderr:\n" + servo.err() + "\nsim stderr:\n" + sim.err(); };
   peer.set_velocity(0.0);
@@ -368,10 +389,7 @@ TEST(JointServoEndToEnd, AServoKilledInMotionLeavesEveryDriveQuickStoppedByItsel
   ASSERT_TRUE(peer.wait_state([](const msg::JointState& s) { return all_states(s, msg::DRIVE_SWITCH_ON_DISABLED); },
                               15s))
       << diag();
-  peer.send_reset();
-  ASSERT_TRUE(peer.wait_state([](const msg::JointState& s) { return all_states(s, msg::DRIVE_OPERATION_ENABLED); },
-                              15s))
-      << diag();
+  ASSERT_TRUE(peer.reset_until_enabled(15s)) << diag();
   peer.set_velocity(0.15);
   ASSERT_TRUE(peer.wait_state(
       [](const msg::JointState& s) {
