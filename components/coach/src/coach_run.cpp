@@ -59,6 +59,7 @@ class CoachComponent : public Component {
     CommonOptions common;
     common.domain = o_.domain;
     common.qos = o_.qos;
+    common.security = o_.security;
     participant_ = std::make_unique<Participant>(common.dds(identity::kCoach));
     couple_ = participant_->make_reader<msg::CoupleState>(topics::kCoupleState);
     figures_ = participant_->make_reader<msg::FigureEvent>(topics::kFigureEvent);

@@ -11,6 +11,7 @@ struct RunOptions {
   std::string student;   // name (created on first use)
   int domain = 0;
   std::string qos;       // Fast DDS XML; "" = the default loopback profile
+  std::string security;  // DDS Security folder (--security); "" = off
 };
 
 // Runs until SIGINT/SIGTERM (exit 0) or a fatal error (non-zero, one line on stderr).

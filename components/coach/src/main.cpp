@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
     run_opts.db = db;
     run_opts.domain = common.domain;
     run_opts.qos = common.qos;
+    run_opts.security = common.security;
     return run_coach_node(run_opts);
   }
   if (score->parsed()) {
