@@ -1,0 +1,47 @@
+#!/bin/sh
+# A short secured lesson (dtr-launch lesson --secure, docs/security.md): every process of the
+# lesson with its own identity, and the coach must score every figure (its gains and feedback
+# reach the controller and the observer). Before the fix of dtr-coach run (it ignored
+# --security) the lesson danced and scored nothing. Also checks the PKI the lesson made and
+# that the controller's inputs were fresh (no stale-input stop once the lesson dances).
+# Usage: secure_lesson_test.sh DTR_LAUNCH OUT_DIR
+set -u
+launch=$1
+out=$2
+rm -rf "$out"
+"$launch" lesson --secure --figures 2 --out "$out" --students-dir "$out/students" \
+  --domain 87 --port-offset 29 --no-report --timeout 100
+rc=$?
+fail=0
+[ "$rc" = 0 ] || { echo "FAIL: dtr-launch lesson --secure exited with $rc"; fail=1; }
+for f in security/ca/ca.cert.pem security/coach/permissions.p7s summary.json data/feedback.csv data/gains.csv; do
+  [ -f "$out/$f" ] || { echo "FAIL: $out/$f missing"; fail=1; }
+done
+if [ -f "$out/summary.json" ]; then
+  python3 - "$out" <<'PY' || fail=1
+import csv, json, sys
+out = sys.argv[1]
+s = json.load(open(out + "/summary.json"))
+bad = []
+if s.get("figures_planned") != 2 or s.get("figures_scored") != 2:
+    bad.append("figures scored %s of %s planned (the coach heard nothing?)" % (s.get("figures_scored"), s.get("figures_planned")))
+if not s.get("lesson_ended"):
+    bad.append("the lesson did not end: %s" % s.get("stop_reason"))
+fb = list(csv.DictReader(open(out + "/data/feedback.csv")))
+if len(fb) < 2:
+    bad.append("data/feedback.csv: %d rows, expected the coach's feedback of each figure" % len(fb))
+stale = [r for r in csv.DictReader(open(out + "/data/stops.csv"))
+         if r["during_lesson"] == "1" and r["command"] == "stop" and r["reason"] == "stale_input"]
+if stale:
+    bad.append("stale-input stops during the lesson: %s" % [r["source"] + ": " + r["detail"] for r in stale])
+for b in bad: print("FAIL: " + b)
+print("secured lesson: %s of %s figures scored, %d feedback samples" % (s.get("figures_scored"), s.get("figures_planned"), len(fb)))
+sys.exit(1 if bad else 0)
+PY
+fi
+if [ "$fail" != 0 ]; then
+  echo "--- the lesson's log (last 40 lines):"; tail -n 40 "$out/logs/lesson.log" 2>/dev/null
+  exit 1
+fi
+rm -rf "$out"
+echo "PASS"
