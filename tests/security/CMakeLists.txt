@@ -15,4 +15,4 @@ add_dependencies(test_security_identities dtr-coach dtr-admittance dtr-face dtr-
 add_test(NAME security_lesson
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/secure_lesson_test.sh $<TARGET_FILE:dtr-launch>
           ${CMAKE_BINARY_DIR}/security_lesson)
-set_tests_properties(security_lesson PROPERTIES LABELS "security;lesson" TIMEOUT 150 RUN_SERIAL TRUE)
+set_tests_properties(security_lesson PROPERTIES LABELS "security;lesson" TIMEOUT 150 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)

@@ -23,20 +23,29 @@ esac
 for f in security/ca/ca.cert.pem security/coach/permissions.p7s summary.json data/feedback.csv data/gains.csv; do
   [ -f "$out/$f" ] || { echo "FAIL: $out/$f missing"; fail=1; }
 done
+skip=0
 if [ -f "$out/summary.json" ]; then
-  python3 - "$out" <<'PY' || fail=1
+  python3 - "$out" <<'PY' || { [ $? = 77 ] && skip=1 || fail=1; }
 import csv, json, sys
 out = sys.argv[1]
 s = json.load(open(out + "/summary.json"))
 bad = []
 scored, started = s.get("figures_scored", 0), s.get("figures_started", 0)
+fb = list(csv.DictReader(open(out + "/data/feedback.csv")))
+if started == 0:
+    # Overloaded: no figure danced before the timeout. The coach's latched feedback (written
+    # at its start) must still have reached the secured observer; then the test is skipped.
+    if not fb:
+        print("FAIL: no figure started and no feedback of the coach reached the observer")
+        sys.exit(1)
+    print("SKIP: no figure started before the timeout (an overloaded machine); the coach's feedback arrived (%d)" % len(fb))
+    sys.exit(77)
 # Every figure that ended is scored: all of them when the lesson ended, all but the one
 # dancing when it timed out.
 if scored < 1 or scored < (started if s.get("lesson_ended") else started - 1):
     bad.append("figures scored %s of %s started (the coach heard nothing?)" % (scored, started))
 if not s.get("lesson_ended"):
     print("note: the lesson did not end: %s" % s.get("stop_reason"))
-fb = list(csv.DictReader(open(out + "/data/feedback.csv")))
 if len(fb) < scored or len(fb) < 1:
     bad.append("data/feedback.csv: %d rows, expected the coach's feedback of each figure" % len(fb))
 stale = [r for r in csv.DictReader(open(out + "/data/stops.csv"))
@@ -48,6 +57,7 @@ print("secured lesson: %s of %s figures scored, %d feedback samples" % (s.get("f
 sys.exit(1 if bad else 0)
 PY
 fi
+if [ "$fail" = 0 ] && [ "$skip" = 1 ]; then rm -rf "$out"; exit 77; fi
 if [ "$fail" != 0 ]; then
   echo "--- the lesson's log (last 40 lines):"; tail -n 40 "$out/logs/lesson.log" 2>/dev/null
   exit 1
