@@ -67,19 +67,6 @@ stability:                      # guard on new gains: closed-loop poles of Fig. 
   kh_max: 500000                # estimates clamped to Fig. 2's ranges
   dh_max: 1200
 
-input_delay:                    # an input takes effect at the first step at least this long after
-                                # its header.stamp_ns, not when it happens to arrive, so the stamps
-                                # alone say which step used it (exact dtr-replay --regression);
-                                # a later arrival is applied at once and counted (health
-                                # inputs_late). docs/admittance.md "When inputs take effect".
-  joint_state_s: 0.02           # the topic's deadline; the servo stamps the SYNC of the cycle before it publishes (4 ms)
-  legs_s: 0.15                  # leg tracks carry the time of their estimate: the scans' minus the
-                                # tracker's smoother lag (0.05 s), published after both scans are in
-  gains_s: 0.3                  # the coach stamps gains with the figure end it scored and holds its
-                                # inputs 100 ms to put them in stamp order (docs/coach.md)
-  stop_s: 0.005                 # stop requests are stamped when sent; <= 0.05
-  max_ahead_s: 1.0              # a stamp this far after the step time: applied at once (clock ahead)
-
 output:
   couple_state_decimation: 10   # dtr/couple/state every 10 steps (100 Hz)
   health_period_s: 0.5

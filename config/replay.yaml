@@ -4,7 +4,7 @@ linger_s: 1.0             # after the last sample: time for reliable readers to 
 loop_gap_s: 0.1           # --loop: pause between two passes, recording time (s), [0, 3600]
 regression:
   # Cores that --regression runs (--cores overrides): coach (dtr::coach_node) and
-  # admittance (dtr::admittance_core, stepped on the recorded dtr/joints/command schedule);
+  # admittance (dtr::admittance_core, stepped on the recorded dtr/admittance/inputs);
   # see docs/tools.md. A core the recording gives nothing to run on is noted, not compared.
   cores: [coach, admittance]
   # Fields not compared: bookkeeping of the writer (sequence, participant name) and the
@@ -15,4 +15,3 @@ regression:
   student: replay         # the fresh student's name in the core's temporary database
   admittance_config: ""   # "" = config/admittance.yaml (--admittance-config overrides)
   admittance_lesson: ""   # "" = the recording's lesson.yaml attachment, else the configuration's lesson (--lesson)
-  admittance_lookahead_s: 0.05  # a step's wrench may be recorded up to this long after its command (s), [0, 10]

@@ -8,7 +8,7 @@ dtr_add_library(admittance_core
           src/partner_safety.cpp src/stop_ramp.cpp
           src/partner_estimator.cpp src/stability_guard.cpp src/torque_law.cpp
           src/admittance_core.cpp src/offline_trace.cpp src/output_messages.cpp
-          src/input_scheduler.cpp src/input_messages.cpp
+          src/input_mailbox.cpp src/input_messages.cpp
   PUBLIC_DEPS dtr::figure_db dtr::common Eigen3::Eigen)
 
 dtr_add_executable(admittance

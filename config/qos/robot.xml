@@ -177,6 +177,27 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
+    <!-- What each core used at each step (dtr/admittance/inputs at the controller's 1 kHz,
+         dtr/coach/inputs), for the regression mode of dtr-replay: reliable so that a recorder that fell
+         behind gets a lost sample again (keep last 1000: 1 s of steps; the writer never blocks,
+         the oldest unacknowledged sample is what a recorder more than 1 s behind loses). -->
+    <data_writer profile_name="dtr_step_inputs">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="dtr_step_inputs">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
     <!-- Health: best effort, automatic liveliness (a dead process shows as lost). -->
     <data_writer profile_name="dtr_health">
       <qos>

@@ -6,7 +6,7 @@ target_include_directories(admittance_test_support PUBLIC ${CMAKE_CURRENT_SOURCE
 dtr_use_test_paths(admittance_test_support)
 
 foreach(name law kinematics figure_db motion_generator stop stability fig7 core_alloc
-        config torque input_scheduler)
+        config torque input_mailbox)
   dtr_add_test(admittance_${name} SOURCES ${name}_test.cpp
     DEPS admittance_test_support dtr::admittance_core dtr::testing LABELS admittance TIMEOUT 120)
 endforeach()

@@ -90,6 +90,9 @@ TEST(DdsExchange, ThousandSamplesOfEveryTypeBetweenTwoProcesses) {
     results["dtr/health"] = publish_and_confirm<msg::Health>(p, topics::kHealth, kCount);
     results["dtr/sim/truth"] =
         publish_and_confirm<msg::SimGroundTruth>(p, topics::kSimTruth, kCount);
+    results["dtr/admittance/inputs"] =
+        publish_and_confirm<msg::AdmittanceStepInputs>(p, topics::kAdmittanceInputs, kCount);
+    results["dtr/coach/inputs"] = publish_and_confirm<msg::CoachStepInput>(p, topics::kCoachInputs, kCount);
   }
   const std::string out = read_all(peer.out_fd);
   int status = 0;
@@ -132,6 +135,8 @@ TEST(DdsQos, EveryTopicHasItsIntendedQos) {
       {"dtr/safety/stop", fdds::RELIABLE_RELIABILITY_QOS, fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 1, 0},
       {"dtr/health", fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1, 0},
       {"dtr/sim/truth", fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 4, 0},
+      {"dtr/admittance/inputs", fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1000, 0},
+      {"dtr/coach/inputs", fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1000, 0},
   };
   DdsOptions o;
   o.domain = test_domain() + 1;

@@ -37,13 +37,16 @@ int main(int argc, char** argv) {
     EchoChannel<msg::StopRequest> stop(p, topics::kStop);
     EchoChannel<msg::Health> health(p, topics::kHealth);
     EchoChannel<msg::SimGroundTruth> truth(p, topics::kSimTruth);
+    EchoChannel<msg::AdmittanceStepInputs> adm_inputs(p, topics::kAdmittanceInputs);
+    EchoChannel<msg::CoachStepInput> coach_inputs(p, topics::kCoachInputs);
     auto done = [&] {
       return wrench.distinct.size() >= count && joint_state.distinct.size() >= count &&
              joint_command.distinct.size() >= count && scan.distinct.size() >= count &&
              legs.distinct.size() >= count && couple.distinct.size() >= count &&
              figure.distinct.size() >= count && gains.distinct.size() >= count &&
              feedback.distinct.size() >= count && stop.distinct.size() >= count &&
-             health.distinct.size() >= count && truth.distinct.size() >= count;
+             health.distinct.size() >= count && truth.distinct.size() >= count &&
+             adm_inputs.distinct.size() >= count && coach_inputs.distinct.size() >= count;
     };
     ReadLoop loop;
     loop.on_data(wrench.reader, [&] { wrench.pump(); });
@@ -58,6 +61,8 @@ int main(int argc, char** argv) {
     loop.on_data(stop.reader, [&] { stop.pump(); });
     loop.on_data(health.reader, [&] { health.pump(); });
     loop.on_data(truth.reader, [&] { truth.pump(); });
+    loop.on_data(adm_inputs.reader, [&] { adm_inputs.pump(); });
+    loop.on_data(coach_inputs.reader, [&] { coach_inputs.pump(); });
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     loop.run(std::chrono::milliseconds(20), [&] {
       return !StopSignal::requested() && std::chrono::steady_clock::now() < deadline;

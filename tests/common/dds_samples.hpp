@@ -275,4 +275,59 @@ inline bool matches(const msg::SimGroundTruth& m, std::uint32_t i) {
          m.header().stamp_ns() == e.header().stamp_ns();
 }
 
+inline void fill(msg::AdmittanceStepInputs& m, std::uint32_t i) {
+  fill_header(m.header(), i);
+  m.ft_wrench().present(true);
+  m.ft_wrench().rejected(i % 5 == 0);
+  m.ft_wrench().stamp_ns(1700000000000000000LL + i);
+  m.ft_wrench().frame(static_cast<std::int32_t>(i % 9) - 1);
+  for (int k = 0; k < 3; ++k) {
+    m.ft_wrench().force()[k] = value(i, k);
+    m.ft_wrench().torque()[k] = -value(i, k);
+  }
+  m.ft_wrench().fault(i % 7 == 0);
+  m.ft_wrench().status(i);
+  m.joints().present(i % 2 == 0);
+  m.joints().stamp_ns(1700000000000000000LL - i);
+  for (int k = 0; k < 7; ++k) {
+    m.joints().position()[k] = value(i, k + 3);
+    m.joints().velocity()[k] = -value(i, k + 3);
+    m.joints().drive_state()[k] = static_cast<msg::DriveState>((i + k) % 9);
+    m.gains().kd()[k] = 100.0 + value(i, k);
+    m.gains().kf()[k] = 0.5 + 0.01 * k;
+  }
+  m.gains().fresh(i % 3 == 0);
+  m.legs().fresh(i % 4 == 0);
+  m.legs().partner_position({value(i, 1), value(i, 2)});
+  m.legs().partner_velocity({-value(i, 1), -value(i, 2)});
+  m.legs().confidence(0.5);
+  m.stop_count(static_cast<std::uint8_t>(i % 5));
+  for (std::uint32_t k = 0; k < m.stop_count(); ++k) {
+    m.stops()[k].source("source-" + std::to_string(k));
+    m.stops()[k].command(static_cast<msg::StopCommand>((i + k) % 3));
+    m.stops()[k].reason(static_cast<msg::StopReason>((i + k) % 10));
+    m.stops()[k].detail("stop " + std::to_string(i));
+  }
+  m.stops_lost(i % 11 == 0);
+}
+inline bool matches(const msg::AdmittanceStepInputs& m, std::uint32_t i) {
+  msg::AdmittanceStepInputs e;
+  fill(e, i);
+  return m.ft_wrench() == e.wrench() && m.joints() == e.joints() && m.gains() == e.gains() && m.legs() == e.legs() &&
+         m.stops() == e.stops() && m.stop_count() == e.stop_count() && m.stops_lost() == e.stops_lost() && m.header().stamp_ns() == e.header().stamp_ns();
+}
+
+inline void fill(msg::CoachStepInput& m, std::uint32_t i) {
+  fill_header(m.header(), i);
+  m.kind(static_cast<msg::CoachInputKind>(i % 2));
+  fill(m.couple_state(), i);
+  fill(m.figure_event(), i);
+}
+inline bool matches(const msg::CoachStepInput& m, std::uint32_t i) {
+  msg::CoachStepInput e;
+  fill(e, i);
+  return m.kind() == e.kind() && matches(m.couple_state(), i) && matches(m.figure_event(), i) &&
+         m.header().stamp_ns() == e.header().stamp_ns();
+}
+
 }  // namespace dtr::testing

@@ -127,7 +127,12 @@ TEST(TypeRegistry, TheIdlModelAgreesWithTheGeneratedTypeObjects) {
       {"dtr::msg::FigureEvent", GetCompleteFigureEventObject()},   {"dtr::msg::AdmittanceGains", GetCompleteAdmittanceGainsObject()},
       {"dtr::msg::CoachFeedback", GetCompleteCoachFeedbackObject()}, {"dtr::msg::StopRequest", GetCompleteStopRequestObject()},
       {"dtr::msg::Counter", GetCompleteCounterObject()},           {"dtr::msg::Health", GetCompleteHealthObject()},
-      {"dtr::msg::SimGroundTruth", GetCompleteSimGroundTruthObject()}};
+      {"dtr::msg::SimGroundTruth", GetCompleteSimGroundTruthObject()},
+      {"dtr::msg::StepWrench", GetCompleteStepWrenchObject()},     {"dtr::msg::StepJoints", GetCompleteStepJointsObject()},
+      {"dtr::msg::StepGains", GetCompleteStepGainsObject()},       {"dtr::msg::StepLegs", GetCompleteStepLegsObject()},
+      {"dtr::msg::StepStop", GetCompleteStepStopObject()},
+      {"dtr::msg::AdmittanceStepInputs", GetCompleteAdmittanceStepInputsObject()},
+      {"dtr::msg::CoachStepInput", GetCompleteCoachStepInputObject()}};
   const IdlModel& m = TypeRegistry::instance().idl();
   EXPECT_EQ(objects.size(), m.struct_names().size()) << "a struct was added to the IDL: list its TypeObject here";
   for (const auto& [name, obj] : objects) {

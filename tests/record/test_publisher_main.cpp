@@ -81,6 +81,8 @@ int main(int argc, char** argv) {
     all.push_back(channel<msg::StopRequest>(p, topics::kStop));
     all.push_back(channel<msg::Health>(p, topics::kHealth));
     all.push_back(channel<msg::SimGroundTruth>(p, topics::kSimTruth));
+    all.push_back(channel<msg::AdmittanceStepInputs>(p, topics::kAdmittanceInputs));
+    all.push_back(channel<msg::CoachStepInput>(p, topics::kCoachInputs));
     std::vector<Channel*> use;
     for (auto& c : all) {
       for (const auto& t : topics) {

@@ -30,6 +30,8 @@ void for_each_type(F&& f) {
   f(Tag<msg::StopRequest>{}, topics::kStop);
   f(Tag<msg::Health>{}, topics::kHealth);
   f(Tag<msg::SimGroundTruth>{}, topics::kSimTruth);
+  f(Tag<msg::AdmittanceStepInputs>{}, topics::kAdmittanceInputs);
+  f(Tag<msg::CoachStepInput>{}, topics::kCoachInputs);
 }
 
 inline bool is_number(const tools::Value& v) {

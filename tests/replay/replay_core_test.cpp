@@ -52,27 +52,24 @@ TEST(ReplayConfig, ShippedFileLoadsAndBadValuesAreNamed) {
   ASSERT_EQ(c.regression.cores.size(), 2u);
   EXPECT_EQ(c.regression.cores[0], "coach");
   EXPECT_EQ(c.regression.cores[1], "admittance");
-  EXPECT_DOUBLE_EQ(c.regression.admittance_lookahead_s, 0.05);
-  auto yaml = [](const std::string& cores, const std::string& lookahead) {
+  auto yaml = [](const std::string& cores, const std::string& student) {
     return "wait_for_readers_s: 1\nlinger_s: 1\nloop_gap_s: 0\nregression:\n  cores: [" + cores +
-           "]\n  ignore_fields: []\n  coach_config: \"\"\n  coach_mode: \"\"\n  student: x\n"
-           "  admittance_config: \"\"\n  admittance_lesson: \"\"\n  admittance_lookahead_s: " + lookahead +
-           "\n";
+           "]\n  ignore_fields: []\n  coach_config: \"\"\n  coach_mode: \"\"\n  student: " + student +
+           "\n  admittance_config: \"\"\n  admittance_lesson: \"\"\n";
   };
-  EXPECT_NO_THROW(ReplayConfig::from_node(ConfigNode::from_string(yaml("coach, admittance", "0.1"), "<t>")));
+  EXPECT_NO_THROW(ReplayConfig::from_node(ConfigNode::from_string(yaml("coach, admittance", "x"), "<t>")));
   try {
-    ReplayConfig::from_node(ConfigNode::from_string(yaml("face", "0.05"), "<t>"));
+    ReplayConfig::from_node(ConfigNode::from_string(yaml("face", "x"), "<t>"));
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("regression.cores"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("face"), std::string::npos) << e.what();
   }
   try {
-    ReplayConfig::from_node(ConfigNode::from_string(yaml("admittance", "20"), "<t>"));
+    ReplayConfig::from_node(ConfigNode::from_string(yaml("admittance", "\"\""), "<t>"));
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("regression.admittance_lookahead_s"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("20"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("regression.student"), std::string::npos) << e.what();
   }
 }
 

@@ -109,14 +109,6 @@ AdmittanceConfig AdmittanceConfig::from_node(const ConfigNode& root, const std::
   g.kh_max = st.get<double>("kh_max");
   g.dh_max = st.get<double>("dh_max");
 
-  const ConfigNode d = root.child("input_delay");
-  InputDelayConfig& id = c.input_delay;
-  id.joint_state_s = d.get<double>("joint_state_s");
-  id.legs_s = d.get<double>("legs_s");
-  id.gains_s = d.get<double>("gains_s");
-  id.stop_s = d.get<double>("stop_s");
-  id.max_ahead_s = d.get<double>("max_ahead_s");
-
   const ConfigNode o = root.child("output");
   c.output.couple_state_decimation = o.get<unsigned>("couple_state_decimation");
   c.output.health_period_s = o.get<double>("health_period_s");
@@ -183,13 +175,6 @@ void AdmittanceConfig::validate(const std::string& source) const {
   c.in_interval("stability.forgetting", g.forgetting, 0.9, false, 1.0, false);
   c.in_range("stability.min_updates", g.min_updates, 1, 1000000);
   c.in_range("stability.min_confidence", g.min_confidence, 0.0, 1.0);
-  const InputDelayConfig& d = input_delay;
-  // A joint state delayed beyond its timeout would always be stale.
-  c.in_range("input_delay.joint_state_s", d.joint_state_s, 0.0, 0.5 * s.joint_state_timeout_s);
-  c.in_range("input_delay.legs_s", d.legs_s, 0.0, 1.0);
-  c.in_range("input_delay.gains_s", d.gains_s, 0.0, 1.0);
-  c.in_range("input_delay.stop_s", d.stop_s, 0.0, 0.05);
-  c.in_interval("input_delay.max_ahead_s", d.max_ahead_s, 0.0, false, 60.0, true);
   c.in_range("output.couple_state_decimation", output.couple_state_decimation, 1, 100000);
   c.in_range("output.health_period_s", output.health_period_s, 0.05, 60.0);
 }

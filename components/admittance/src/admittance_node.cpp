@@ -1,7 +1,9 @@
 // The DDS shell of dtr-admittance: wires the AdmittanceCore to the topics. The loop runs on
 // each dtr/ft/wrench sample (1 kHz) with the sample's source time; without wrench samples it
 // keeps stepping on the clock (so a lost sensor ramps the robot to a stop), with the time
-// base continued from the last wrench stamp.
+// base continued from the last wrench stamp. Inputs take effect at the first step after they
+// arrive (InputMailbox); what each step used goes out on dtr/admittance/inputs, which
+// dtr-replay --regression feeds back into the core.
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -10,11 +12,12 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "admittance_commands.hpp"
 #include "dtr/admittance/admittance_core.hpp"
 #include "dtr/admittance/input_messages.hpp"
-#include "dtr/admittance/input_scheduler.hpp"
+#include "dtr/admittance/input_mailbox.hpp"
 #include "dtr/admittance/output_messages.hpp"
 #include "dtr/common/dds.hpp"
 #include "dtr/common/health_reporter.hpp"
@@ -28,8 +31,9 @@ namespace dtr::admittance::cli {
 namespace {
 
 constexpr const char* kName = identity::kAdmittance;
-// header.source of the commands of the shutdown ramp and the final stop commands.
-constexpr const char* kShutdownSource = "admittance-shutdown";
+// Source of the stop request the controller gives itself on SIGINT/SIGTERM (an input of the
+// shutdown ramp's first step, recorded with it on dtr/admittance/inputs).
+constexpr const char* kShutdownStopSource = "admittance-shutdown";
 
 template <std::size_t N, typename S>
 void copy_fixed(std::array<char, N>& out, const S& s) {
@@ -50,7 +54,6 @@ class AdmittanceNode : public Component {
     cfg_.validate_against(*model_, common_.config);
     figures_ = figure_db::FigureDatabase::load_directory(cfg_.figures_dir);
     core_ = std::make_unique<AdmittanceCore>(cfg_, *model_, figures_, lesson_, kName);
-    scheduler_ = InputScheduler(cfg_.input_delay);
 
     participant_ = std::make_unique<Participant>(common_.dds(kName));
     wrench_r_ = participant_->make_reader<msg::Wrench>(topics::kWrench);
@@ -63,6 +66,7 @@ class AdmittanceNode : public Component {
     couple_w_ = participant_->make_writer<msg::CoupleState>(topics::kCoupleState);
     figure_w_ = participant_->make_writer<msg::FigureEvent>(topics::kFigureEvent);
     stop_w_ = participant_->make_writer<msg::StopRequest>(topics::kStop);
+    inputs_w_ = participant_->make_writer<msg::AdmittanceStepInputs>(topics::kAdmittanceInputs);
     health_ = std::make_unique<HealthReporter>(*participant_, kName, cfg_.rate_hz,
                                                cfg_.output.health_period_s);
     c_steps_ = health_->add_counter("steps");
@@ -80,8 +84,8 @@ class AdmittanceNode : public Component {
     c_joint_rej_ = health_->add_counter("joints_rejected");
     c_publish_err_ = health_->add_counter("publish_errors");
     c_idle_ = health_->add_counter("clock_steps");
-    // Inputs a recording cannot reproduce: applied after their due step, or lost on the way.
-    c_late_ = health_->add_counter("inputs_late_or_lost");
+    // Joint-state and leg-track samples the reader never got (seq gaps).
+    c_late_ = health_->add_counter("inputs_lost");
     spdlog::info("dtr-admittance: {} mode, lesson {} ({} figures at {} bars/min, student {}), "
                  "figures from {}",
                  mode_name(cfg_.mode), lesson_path, core_->motion_generator().lesson_length(),
@@ -111,9 +115,10 @@ class AdmittanceNode : public Component {
 
   void deactivate() noexcept override {
     if (!command_w_.raw()) return;
+    // The servo is told to stop, whatever the ramp achieved. These commands come from no
+    // step (no dtr/admittance/inputs sample has their seq): dtr-replay notes them.
     msg::JointCommand cmd;
     cmd.header().stamp_ns(time_now());
-    cmd.header().source(kShutdownSource);
     cmd.mode(msg::MODE_VELOCITY);
     cmd.stop(true);
     for (int i = 0; i < 3; ++i) command_w_.write(cmd);
@@ -173,12 +178,12 @@ class AdmittanceNode : public Component {
     health_->maybe_publish(now);
   }
 
-  // Takes every new sample into the scheduler, then the inputs due at step time t (see
-  // InputScheduler: the stamps, not the arrival, say which step uses a sample).
-  void read_inputs(std::int64_t t) noexcept {
+  // Takes every new sample into the mailbox, then what arrived into the step's inputs: the
+  // newest of each topic, every stop request (InputMailbox).
+  void read_inputs() noexcept {
     while (joints_r_.take(joint_msg_)) {
       count_gap(last_joint_seq_, joint_msg_.header().seq(), joints_missed_);
-      scheduler_.push_joints(joint_input(joint_msg_), joint_msg_.header().seq());
+      mailbox_.put_joints(joint_input(joint_msg_));
     }
     const std::uint64_t wr = wrench_r_.counters().rejected.load();
     inputs_.wrench.rejected = wr != wrench_rejected_seen_;
@@ -186,12 +191,10 @@ class AdmittanceNode : public Component {
     const std::uint64_t jr = joints_r_.counters().rejected.load();
     inputs_.joints.rejected = jr != joints_rejected_seen_;
     joints_rejected_seen_ = jr;
-    while (gains_r_.take(gains_msg_)) {
-      scheduler_.push_gains(gains_msg_.header().stamp_ns(), gains_msg_.header().seq(), gains_input(gains_msg_));
-    }
+    while (gains_r_.take(gains_msg_)) mailbox_.put_gains(gains_msg_.header().stamp_ns(), gains_input(gains_msg_));
     while (legs_r_.take(legs_msg_)) {
       count_gap(last_legs_seq_, legs_msg_.header().seq(), legs_missed_);
-      scheduler_.push_legs(legs_msg_.header().stamp_ns(), legs_msg_.header().seq(), legs_input(legs_msg_));
+      mailbox_.put_legs(legs_input(legs_msg_));
     }
     // The operator's requests come on its own topic (docs/security.md); a release claiming
     // to be the operator on dtr/safety/stop is a forgery and is dropped.
@@ -208,35 +211,23 @@ class AdmittanceNode : public Component {
         spdlog::warn("dtr-admittance: stop request from {}: {} {} ({})", s.source.data(),
                      stop_command_name(s.command), stop_reason_name(s.reason), s.detail.data());
       }
-      // Acts on arrival (InputScheduler::push_stop): the arrival time bounds its due step.
-      scheduler_.push_stop(stop_msg_.header().stamp_ns(), time_now(), stop_msg_.header().seq(), s);
+      mailbox_.put_stop(s);  // acts at the next step
     }
     }
-    scheduler_.release(t, inputs_);
+    mailbox_.take(inputs_);
     if (joints_missed_ + legs_missed_ != missed_seen_) {
-      // A best-effort sample this reader never got (a recorder may have it): the steps after
-      // it used another one than a replay of the recording will.
+      // A best-effort sample this reader never got: the controller went on with the newest it
+      // had (dtr/admittance/inputs records what each step used, so a replay is still exact).
       missed_seen_ = joints_missed_ + legs_missed_;
       spdlog::warn("dtr-admittance: samples lost before reaching the controller (seq gaps): {} joint "
                    "state(s), {} leg track(s) so far", joints_missed_, legs_missed_);
     }
-    const InputScheduler::Counters& k = scheduler_.counters();
-    if (k.late != late_seen_) {
-      // Rare by design (the delays cover the transport); each one makes this run's replay
-      // inexact from that step, so say which kind and by how much.
-      late_seen_ = k.late;
-      spdlog::warn("dtr-admittance: a {} sample arrived {:.1f} ms after the step it was due at "
-                   "(input_delay; {} late so far): applied at the next step",
-                   k.last_late_kind, static_cast<double>(k.last_late_ns) * 1e-6, k.late);
-    }
-    if (k.ahead != ahead_seen_ || k.overflow != overflow_seen_) {
-      ahead_seen_ = k.ahead;
+    const InputMailbox::Counters& k = mailbox_.counters();
+    if (k.overflow != overflow_seen_) {
       overflow_seen_ = k.overflow;
       std::snprintf(schedule_problem_.data(), schedule_problem_.size(),
-                    "inputs: %llu stamped ahead (more than input_delay.max_ahead_s after the step time, stop "
-                    "requests more than stop_s after their arrival: a source clock ahead), %llu stop request(s) dropped (more than %zu pending)",
-                    static_cast<unsigned long long>(k.ahead), static_cast<unsigned long long>(k.overflow),
-                    InputScheduler::kCapacity);
+                    "inputs: %llu stop request(s) dropped (more than %zu waiting for a step): stopping",
+                    static_cast<unsigned long long>(k.overflow), InputMailbox::kStopCapacity);
       spdlog::warn("dtr-admittance: {}", schedule_problem_.data());
       health_->set_last_error(schedule_problem_.data());
     }
@@ -258,13 +249,16 @@ class AdmittanceNode : public Component {
 
   void step(std::int64_t t) noexcept {
     last_step_mono_ = monotonic_ns();
-    read_inputs(t);
+    read_inputs();
     inputs_.t_ns = t;
     core_->step(inputs_, out_);
     ++steps_;
 
     fill_joint_command(out_, t, command_msg_);
     count_error(command_w_.write(command_msg_));
+    // What this step used (its seq is the command's: one of each per step).
+    step_inputs_message(inputs_, inputs_msg_);
+    count_error(inputs_w_.write(inputs_msg_));
 
     for (std::size_t i = 0; i < out_.events.size(); ++i) {
       const FigureEventData& e = out_.events[i];
@@ -330,52 +324,30 @@ class AdmittanceNode : public Component {
     health_->set_counter(c_joint_rej_, static_cast<double>(joints_rejected_seen_));
     health_->set_counter(c_publish_err_, static_cast<double>(publish_errors_));
     health_->set_counter(c_idle_, static_cast<double>(clock_steps_));
-    health_->set_counter(c_late_, static_cast<double>(scheduler_.counters().late + joints_missed_ + legs_missed_));
+    health_->set_counter(c_late_, static_cast<double>(joints_missed_ + legs_missed_));
     rate_.record(last_step_mono_);
     health_->set_loop_rate(rate_.hz());
   }
 
   // On SIGINT/SIGTERM: an operator stop for ourselves, ramped to zero (at most 3 s), so the
-  // robot is never left moving; inputs keep being read so the core sees fresh data.
+  // robot is never left moving; inputs keep being read so the core sees fresh data. The
+  // ramp's steps are steps like any other (their inputs recorded, the stop among them).
   void shutdown_ramp() noexcept {
     spdlog::info("dtr-admittance: shutting down: ramping to zero");
-    // Announced first: what follows is driven by this process's clock, not by its inputs
-    // (dtr-replay --regression compares up to here).
     health_->set_state(msg::LC_INACTIVE);
-    health_->maybe_publish(monotonic_ns(), true);
-    // A pause of one servo cycle (well inside its 20 ms command deadline) so that a recorder
-    // receives the announcement before the first command of the ramp.
-    std::this_thread::sleep_for(std::chrono::milliseconds(4));
-    // The ramp's commands name themselves (the servo takes them like any other): a replay
-    // tells them from the controller's steps by their source, whatever order a recorder got
-    // them and the announcement in.
-    command_msg_.header().source(kShutdownSource);
+    StopInput s;
+    std::snprintf(s.source.data(), s.source.size(), "%s", kShutdownStopSource);
+    s.command = msg::STOP_CMD_STOP;
+    s.reason = msg::STOP_OPERATOR;
+    std::snprintf(s.detail.data(), s.detail.size(), "%s", "dtr-admittance shutting down");
+    mailbox_.put_stop(s);
     const std::int64_t t0 = monotonic_ns();
-    bool first = true;
     while (monotonic_ns() - t0 < 3'000'000'000LL) {
       if (wrench_r_.take_latest(wrench_msg_) > 0) on_wrench_sample();
-      const std::int64_t t = time_now();
-      read_inputs(t);
-      if (first) {
-        if (inputs_.stop_count < CoreInputs::kMaxStops) ++inputs_.stop_count;
-        StopInput& s = inputs_.stops[inputs_.stop_count - 1];
-        std::snprintf(s.source.data(), s.source.size(), "%s", "admittance-shutdown");
-        s.command = msg::STOP_CMD_STOP;
-        s.reason = msg::STOP_OPERATOR;
-        std::snprintf(s.detail.data(), s.detail.size(), "%s", "dtr-admittance shutting down");
-        first = false;
-      }
-      inputs_.t_ns = t;
-      core_->step(inputs_, out_);
-      publish_command(inputs_.t_ns);
+      step(time_now());
       if (out_.state == CoreState::stopped || out_.state == CoreState::waiting) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-  }
-
-  void publish_command(std::int64_t t) noexcept {
-    fill_joint_command(out_, t, command_msg_);
-    count_error(command_w_.write(command_msg_));
   }
 
   // Steps per second over the last health period.
@@ -413,19 +385,18 @@ class AdmittanceNode : public Component {
   Writer<msg::CoupleState> couple_w_;
   Writer<msg::FigureEvent> figure_w_;
   Writer<msg::StopRequest> stop_w_;
+  Writer<msg::AdmittanceStepInputs> inputs_w_;
   std::unique_ptr<HealthReporter> health_;
   std::size_t c_steps_ = 0, c_state_ = 0, c_stops_ = 0, c_refused_ = 0, c_accepted_ = 0,
               c_scale_ = 0, c_ratio_ = 0, c_figure_ = 0, c_kh_ = 0, c_dh_ = 0, c_limited_ = 0,
               c_wrench_rej_ = 0, c_joint_rej_ = 0, c_publish_err_ = 0, c_idle_ = 0, c_late_ = 0;
 
-  InputScheduler scheduler_{InputDelayConfig{}};
-  std::uint64_t late_seen_ = 0;
+  InputMailbox mailbox_;
   std::uint64_t last_joint_seq_ = 0;
   std::uint64_t last_legs_seq_ = 0;
   std::uint64_t joints_missed_ = 0;
   std::uint64_t legs_missed_ = 0;
   std::uint64_t missed_seen_ = 0;
-  std::uint64_t ahead_seen_ = 0;
   std::uint64_t overflow_seen_ = 0;
   std::array<char, 224> schedule_problem_{};
   CoreInputs inputs_{};
@@ -439,6 +410,7 @@ class AdmittanceNode : public Component {
   msg::JointCommand command_msg_;
   msg::CoupleState couple_msg_;
   msg::FigureEvent figure_msg_;
+  msg::AdmittanceStepInputs inputs_msg_;
   eprosima::fastrtps::fixed_string<31> frame_name_;
   std::size_t frame_id_ = kNoFrame;
   bool have_wrench_time_ = false;

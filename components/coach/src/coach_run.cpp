@@ -64,6 +64,7 @@ class CoachComponent : public Component {
     figures_ = participant_->make_reader<msg::FigureEvent>(topics::kFigureEvent);
     gains_w_ = participant_->make_writer<msg::AdmittanceGains>(topics::kGains);
     feedback_w_ = participant_->make_writer<msg::CoachFeedback>(topics::kFeedback);
+    inputs_w_ = participant_->make_writer<msg::CoachStepInput>(topics::kCoachInputs);
     health_.emplace(*participant_, identity::kCoach, 0.0);
     c_scored_ = health_->add_counter("practices_scored");
     c_rej_samples_ = health_->add_counter("rejected_samples");
@@ -381,19 +382,35 @@ class CoachComponent : public Component {
     if (health_) health_->set_last_error(why);
   }
 
-  // The next input `order_` releases (any held one with `flush`); false: none.
+  // The next input `order_` releases (any held one with `flush`); false: none. Each one the
+  // node handles goes out on dtr/coach/inputs first (dtr-replay --regression feeds the
+  // coach core exactly these, in this order).
   bool handle_next(bool flush) {
     switch (order_.next(couple_sample_, figure_sample_, flush)) {
       case CoachInputOrder::Kind::couple_state:
+        input_msg_.kind(msg::COACH_INPUT_COUPLE);
+        input_msg_.couple_state(couple_sample_);
+        write_input();
         if (const char* why = node_->on_couple_state(couple_sample_)) sample_rejected(why);
         return true;
       case CoachInputOrder::Kind::figure_event:
+        input_msg_.kind(msg::COACH_INPUT_EVENT);
+        input_msg_.figure_event(figure_sample_);
+        write_input();
         handle_event(loop_stop_);
         return true;
       case CoachInputOrder::Kind::none:
         break;
     }
     return false;
+  }
+
+  void write_input() {
+    input_msg_.header().stamp_ns(wall_time_ns());
+    if (const char* e = inputs_w_.write(input_msg_)) {
+      spdlog::warn("dtr/coach/inputs: {}", e);
+      if (health_) health_->set_last_error(e);
+    }
   }
 
   // A couple state's seq counts the controller's decimated steps: a gap is a sample this
@@ -483,6 +500,8 @@ class CoachComponent : public Component {
   Reader<msg::FigureEvent> figures_;
   Writer<msg::AdmittanceGains> gains_w_;
   Writer<msg::CoachFeedback> feedback_w_;
+  Writer<msg::CoachStepInput> inputs_w_;
+  msg::CoachStepInput input_msg_;
   std::optional<HealthReporter> health_;
   std::size_t c_scored_ = 0, c_rej_samples_ = 0, c_rej_events_ = 0, c_cps_ = 0, c_missed_ = 0, c_late_ = 0,
               c_redelivered_ = 0;

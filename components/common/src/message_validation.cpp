@@ -176,6 +176,33 @@ const char* validate_message(const msg::SimGroundTruth& m) noexcept {
   return nullptr;
 }
 
+const char* validate_message(const msg::AdmittanceStepInputs& m) noexcept {
+  DTR_CHECK_HEADER(m);
+  const msg::StepWrench& w = m.ft_wrench();
+  DTR_CHECK(all_finite(w.force()) && all_finite(w.torque()), "wrench not finite");
+  DTR_CHECK(w.frame() >= -1, "wrench.frame below -1");
+  const msg::StepJoints& j = m.joints();
+  DTR_CHECK(all_finite(j.position()) && all_finite(j.velocity()), "joints not finite");
+  for (const auto s : j.drive_state()) DTR_CHECK(s <= msg::DRIVE_OFFLINE, "joints.drive_state out of range");
+  DTR_CHECK(all_finite(m.gains().kd()) && all_finite(m.gains().kf()), "gains not finite");
+  const msg::StepLegs& l = m.legs();
+  DTR_CHECK(all_finite(l.partner_position()) && all_finite(l.partner_velocity()) && std::isfinite(l.confidence()),
+            "legs not finite");
+  DTR_CHECK(m.stop_count() <= 4, "stop_count above 4");
+  for (const msg::StepStop& s : m.stops()) {
+    DTR_CHECK(s.command() <= msg::STOP_CMD_RESET, "stops: command out of range");
+    DTR_CHECK(s.reason() <= msg::STOP_INTERNAL, "stops: reason out of range");
+  }
+  return nullptr;
+}
+
+const char* validate_message(const msg::CoachStepInput& m) noexcept {
+  DTR_CHECK_HEADER(m);
+  if (m.kind() == msg::COACH_INPUT_COUPLE) return validate_message(m.couple_state());
+  DTR_CHECK(m.kind() == msg::COACH_INPUT_EVENT, "kind out of range");
+  return validate_message(m.figure_event());
+}
+
 const char* figure_name(msg::Figure f) noexcept {
   static const char* const names[] = {"none", "forward", "backward", "cclf",
                                       "cclb", "ccrf",    "ccrb"};

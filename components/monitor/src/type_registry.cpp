@@ -50,6 +50,8 @@ TypeRegistry::TypeRegistry()
   types_.push_back(info<StopRequest>("StopRequest", topics::kStop, idl_));
   types_.push_back(info<Health>("Health", topics::kHealth, idl_));
   types_.push_back(info<SimGroundTruth>("SimGroundTruth", topics::kSimTruth, idl_));
+  types_.push_back(info<AdmittanceStepInputs>("AdmittanceStepInputs", topics::kAdmittanceInputs, idl_));
+  types_.push_back(info<CoachStepInput>("CoachStepInput", topics::kCoachInputs, idl_));
 }
 
 const TypeRegistry& TypeRegistry::instance() {

@@ -16,7 +16,7 @@
 namespace dtr::replay {
 
 CoachRegressionCore::CoachRegressionCore(const coach::CoachConfig& cfg, const std::string& student)
-    : inputs_{topics::kCoupleState.name, topics::kFigureEvent.name, topics::kHealth.name},
+    : inputs_{topics::kCoachInputs.name},
       outputs_{topics::kGains.name, topics::kFeedback.name} {
   const char* tmp = std::getenv("TMPDIR");
   std::string tmpl = std::string(tmp && *tmp ? tmp : "/tmp") + "/dtr-replay-coach-XXXXXX";
@@ -35,77 +35,47 @@ CoachRegressionCore::~CoachRegressionCore() {
   ::rmdir(dir_.c_str());
 }
 
-void CoachRegressionCore::feed(const std::string& topic, std::uint64_t log_time_ns, const std::uint8_t* data,
-                               std::size_t size, std::vector<CoreOutput>& out) {
-  const auto now = static_cast<std::int64_t>(log_time_ns);
-  // The live coach's timeout (its clock ~ the recorder's): held inputs handled when the couple
-  // states paused, before what came after the pause.
-  if (order_.waited(now) > coach::CoachInputOrder::kHoldTimeoutNs) {
-    while (handle_next(true, out)) {
-    }
-  }
-  // As dtr-coach run: both topics through the input order, released in stamp order.
-  if (topic == topics::kCoupleState.name) {
-    if (!tools::deserialize_payload(data, size, couple_in_)) {
-      ++undecodable_;
-      return;
-    }
-    while (!order_.push(couple_in_, now)) handle_next(true, out);
-    while (handle_next(false, out)) {
-    }
-    return;
-  }
-  if (topic == topics::kFigureEvent.name) {
-    if (!tools::deserialize_payload(data, size, event_in_)) {
-      ++undecodable_;
-      return;
-    }
-    if (event_in_.kind() == msg::FIGURE_END) end_stamps_.insert(event_in_.header().stamp_ns());
-    while (!order_.push(event_in_, now)) handle_next(true, out);
-    return;
-  }
-  // Only the coach's own (decoding a Health constructs its counters: microseconds).
+void CoachRegressionCore::feed(const std::string& topic, std::uint64_t, const std::uint8_t* data, std::size_t size,
+                               std::vector<CoreOutput>& out) {
+  if (!problem_.empty() || topic != topics::kCoachInputs.name) return;
   tools::SampleHeaderView h;
-  if (topic == topics::kHealth.name && tools::read_sample_header(data, size, h) && h.source == identity::kCoach &&
-      tools::deserialize_payload(data, size, health_) && health_.component_name() == identity::kCoach) {
-    for (const msg::Counter& c : health_.counters()) {
-      if (c.name() == "couple_states_missed") missed_recorded_ = static_cast<std::uint64_t>(c.value());
-      if (c.name() == "events_late") late_recorded_ = static_cast<std::uint64_t>(c.value());
+  if (!tools::read_sample_header(data, size, h) || h.source != identity::kCoach) return;
+  if (!tools::deserialize_payload(data, size, input_)) {
+    ++undecodable_;
+    return;
+  }
+  const std::uint64_t seq = input_.header().seq();
+  if (inputs_fed_ > 0 && seq != last_seq_ + 1) {
+    problem_ = seq <= last_seq_
+                   ? "dtr/coach/inputs: seq " + std::to_string(seq) + " after " + std::to_string(last_seq_) +
+                         " (the coach restarted during the recording; replay the two runs separately)"
+                   : "the recording lost the coach's input(s) " + std::to_string(last_seq_ + 1) + ".." +
+                         std::to_string(seq - 1) + " (dtr/coach/inputs): the core cannot go on past input " +
+                         std::to_string(last_seq_);
+    return;
+  }
+  if (inputs_fed_ == 0) first_seq_ = seq;
+  ++inputs_fed_;
+  last_seq_ = seq;
+  if (input_.kind() == msg::COACH_INPUT_COUPLE) {
+    if (const char* why = node_->on_couple_state(input_.couple_state())) {
+      ++rejections_;
+      last_rejection_ = why;
     }
+    return;
   }
+  const msg::FigureEvent& e = input_.figure_event();
+  if (e.kind() == msg::FIGURE_END) end_stamps_.insert(e.header().stamp_ns());
+  handle_event(e, out);
 }
 
-// The recording ends: the live coach handled the events still held when its couple states
-// stopped (a timeout) or when it stopped.
-void CoachRegressionCore::finish(std::vector<CoreOutput>& out) {
-  while (handle_next(true, out)) {
-  }
-}
-
-bool CoachRegressionCore::handle_next(bool flush, std::vector<CoreOutput>& out) {
-  switch (order_.next(couple_, event_, flush)) {
-    case coach::CoachInputOrder::Kind::couple_state:
-      if (const char* why = node_->on_couple_state(couple_)) {
-        ++rejections_;
-        last_rejection_ = why;
-      }
-      return true;
-    case coach::CoachInputOrder::Kind::figure_event:
-      handle_event(out);
-      return true;
-    case coach::CoachInputOrder::Kind::none:
-      break;
-  }
-  return false;
-}
-
-void CoachRegressionCore::handle_event(std::vector<CoreOutput>& out) {
+void CoachRegressionCore::handle_event(const msg::FigureEvent& e, std::vector<CoreOutput>& out) {
   auto emit = [&](const char* t, const auto& sample) {
     CoreOutput o;
     o.topic = t;
     if (tools::serialize_payload(sample, o.payload)) out.push_back(std::move(o));
   };
-  const coach::NodeEventResult r = node_->on_figure_event(event_, gains_, feedback_);
+  const coach::NodeEventResult r = node_->on_figure_event(e, gains_, feedback_);
   if (r.rejected) {
     ++rejections_;
     last_rejection_ = r.rejected;
@@ -138,22 +108,15 @@ bool CoachRegressionCore::startup_output(const std::string& topic, const tools::
 
 std::string CoachRegressionCore::notes() const {
   std::string s;
-  if (rejections_ > 0) {
-    s += std::to_string(rejections_) + " input(s) rejected by the coach (last: " + last_rejection_ + ")";
+  auto add = [&](const std::string& x) { s += (s.empty() ? "" : "; ") + x; };
+  if (inputs_fed_ > 0) {
+    add(std::to_string(inputs_fed_) + " input(s) in the live coach's order (dtr/coach/inputs)");
+    if (first_seq_ > 1) add("the recording starts at the coach's input " + std::to_string(first_seq_));
+  } else {
+    add("no dtr/coach/inputs of the coach in the recording: nothing to score");
   }
-  if (undecodable_ > 0) {
-    s += (s.empty() ? "" : "; ") + std::to_string(undecodable_) + " input(s) did not decode";
-  }
-  if (missed_recorded_ > 0) {
-    s += (s.empty() ? "" : "; ") + std::string("the live coach lost ") + std::to_string(missed_recorded_) +
-         " couple state(s) that the recorder may have (health couple_states_missed): a figure scored from them "
-         "differs in the replay";
-  }
-  if (late_recorded_ > 0) {
-    s += (s.empty() ? "" : "; ") + std::string("the live coach got ") + std::to_string(late_recorded_) +
-         " figure event(s) after couple states stamped later (health events_late): scored from other states "
-         "than the stamps say";
-  }
+  if (rejections_ > 0) add(std::to_string(rejections_) + " input(s) rejected by the coach (last: " + last_rejection_ + ")");
+  if (undecodable_ > 0) add(std::to_string(undecodable_) + " input(s) did not decode");
   return s;
 }
 

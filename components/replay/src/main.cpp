@@ -218,7 +218,7 @@ int regression(const Options& o, const ReplayConfig& cfg) {
   for (const auto& n : names) {
     if (n == "coach") cores.push_back(std::make_unique<CoachRegressionCore>(*coach_cfg, cfg.regression.student));
     if (n == "admittance") {
-      cores.push_back(std::make_unique<AdmittanceRegressionCore>(*adm_setup, cfg.regression.admittance_lookahead_s));
+      cores.push_back(std::make_unique<AdmittanceRegressionCore>(*adm_setup));
     }
   }
   mcap::McapReader rd;

@@ -28,6 +28,7 @@ RegressionRunner::RegressionRunner(std::vector<std::unique_ptr<RegressionCore>> 
       auto s = std::make_unique<Stream>();
       s->core = c.get();
       s->topic = t;
+      s->keyed = c->keyed_outputs(t);
       streams_.push_back(std::move(s));
     }
   }
@@ -63,9 +64,46 @@ bool RegressionRunner::equal_fast(const std::vector<std::uint8_t>& a, const std:
 
 bool RegressionRunner::match(Stream& s, RegressionResult& r) {
   const auto& reg = tools::TypeRegistry::instance();
+  auto pop_recorded = [&s] {
+    if (++s.rec_head == s.recorded.size()) {
+      s.recorded.clear();
+      s.rec_head = 0;
+    }
+  };
+  auto pop_produced = [&s] {
+    if (++s.prod_head == s.produced.size()) {
+      s.produced.clear();
+      s.prod_head = 0;
+    }
+  };
   while (s.rec_head < s.recorded.size() && s.prod_head < s.produced.size()) {
     const Recorded& rec = s.recorded[s.rec_head];
     const Produced& pro = s.produced[s.prod_head];
+    if (s.keyed && rec.key != pro.key) {
+      if (rec.key > pro.key) {
+        // The recording lacks this output (a best-effort sample the recorder lost).
+        ++s.unrecorded;
+        pop_produced();
+        continue;
+      }
+      if (s.matched == 0) {
+        // Written before the first step the replay has (the start-up request, history).
+        ++s.before_first;
+        ++r.skipped_startup;
+        pop_recorded();
+        continue;
+      }
+      if (r.differing++ == 0) {
+        r.difference = "first difference at " + seconds(rec.log_time, first_log_) + " on " + s.topic +
+                       ": the recording has an output with seq " + std::to_string(rec.key) + " that core " +
+                       s.core->name() + " did not produce (its next has seq " + std::to_string(pro.key) + ")";
+        r.before_difference = r.compared;
+      }
+      if (!keep_going_) return false;
+      pop_recorded();
+      continue;
+    }
+    s.last_key = rec.key;
     ++s.matched;
     if (!equal_fast(rec.payload, pro.payload)) {
       std::string what;
@@ -93,18 +131,15 @@ bool RegressionRunner::match(Stream& s, RegressionResult& r) {
     ++r.compared;
     ++r.compared_per_topic[s.topic];
     // Free what was compared (keeps memory flat on long recordings).
-    ++s.rec_head;
-    ++s.prod_head;
-    if (s.rec_head == s.recorded.size()) {
-      s.recorded.clear();
-      s.rec_head = 0;
-    }
-    if (s.prod_head == s.produced.size()) {
-      s.produced.clear();
-      s.prod_head = 0;
-    }
+    pop_recorded();
+    pop_produced();
   }
   return true;
+}
+
+std::uint64_t RegressionRunner::key_of(const std::vector<std::uint8_t>& payload) {
+  tools::SampleHeaderView h;
+  return tools::read_sample_header(payload.data(), payload.size(), h) ? h.seq : 0;
 }
 
 RegressionResult RegressionRunner::run(mcap::McapReader& reader) {
@@ -139,7 +174,8 @@ RegressionResult RegressionRunner::run(mcap::McapReader& reader) {
       Stream* s = stream_of(c, o.topic);
       if (s == nullptr) continue;
       s->produced_any = true;
-      s->produced.push_back(Produced{std::move(o.payload), after});
+      const std::uint64_t key = s->keyed ? key_of(o.payload) : 0;
+      s->produced.push_back(Produced{std::move(o.payload), after, key});
       if (!match(*s, r)) return false;
     }
     if (!c->problem().empty()) {
@@ -169,7 +205,7 @@ RegressionResult RegressionRunner::run(mcap::McapReader& reader) {
           ++r.skipped_other;
           continue;
         }
-        if (!s->produced_any && s->prod_head == s->produced.size()) {
+        if (!s->keyed && !s->produced_any && s->prod_head == s->produced.size()) {
           const tools::TypeInfo* type = reg.by_topic(topic);
           tools::Value v;
           if (type && reg.decoder().decode(type->name, m.data, m.size, v).empty() &&
@@ -178,7 +214,8 @@ RegressionResult RegressionRunner::run(mcap::McapReader& reader) {
             continue;
           }
         }
-        s->recorded.push_back(Recorded{std::vector<std::uint8_t>(m.data, m.data + m.size), m.log_time});
+        s->recorded.push_back(Recorded{std::vector<std::uint8_t>(m.data, m.data + m.size), m.log_time, 0});
+        if (s->keyed) s->recorded.back().key = key_of(s->recorded.back().payload);
         if (!match(*s, r)) return false;
       }
     }
@@ -212,6 +249,35 @@ RegressionResult RegressionRunner::run(mcap::McapReader& reader) {
   }
   // Unmatched outputs at the end.
   for (auto& s : streams_) {
+    if (s->keyed && s->core->ran()) {
+      // Recorded outputs after the last produced one: written outside the steps the replay
+      // has (after the last); produced ones after the last recorded: the recording ended.
+      std::uint64_t after = 0, cut = 0;
+      for (std::size_t i = s->rec_head; i < s->recorded.size(); ++i) after += s->recorded[i].key > s->last_key ? 1 : 0;
+      for (std::size_t i = s->prod_head; i < s->produced.size(); ++i) cut += s->produced[i].key > s->last_key ? 1 : 0;
+      if (after == s->recorded.size() - s->rec_head && cut == s->produced.size() - s->prod_head) {
+        const std::string who = std::string(s->core->name()) + ": " + s->topic + ": ";
+        if (s->unrecorded > 0) {
+          r.notes.push_back(who + std::to_string(s->unrecorded) +
+                            " replayed output(s) the recording lacks (lost by the recorder), not compared");
+        }
+        if (s->before_first > 0) {
+          r.notes.push_back(who + std::to_string(s->before_first) +
+                            " recorded output(s) before the first replayed one, not compared");
+        }
+        if (after > 0) {
+          r.notes.push_back(who + std::to_string(after) + " recorded output(s) after the last replayed one (seq > " +
+                            std::to_string(s->last_key) + ": written outside the replayed steps), not compared");
+        }
+        if (cut > 0) {
+          r.notes.push_back(who + std::to_string(cut) + " replayed output(s) after the end of the recording");
+        }
+        s->recorded.clear();
+        s->rec_head = 0;
+        s->produced.clear();
+        s->prod_head = 0;
+      }
+    }
     const std::size_t rec_left = s->recorded.size() - s->rec_head;
     const std::size_t pro_left = s->produced.size() - s->prod_head;
     if (rec_left > 0 && !s->core->ran()) {

@@ -17,7 +17,6 @@ ReplayConfig ReplayConfig::from_node(const ConfigNode& root) {
   c.regression.student = r.get<std::string>("student");
   c.regression.admittance_config = r.get<std::string>("admittance_config");
   c.regression.admittance_lesson = r.get<std::string>("admittance_lesson");
-  c.regression.admittance_lookahead_s = r.get<double>("admittance_lookahead_s");
   root.finish();
   c.validate(root.source());
   return c;
@@ -39,7 +38,6 @@ void ReplayConfig::validate(const std::string& source) const {
             "regression.coach_mode", regression.coach_mode, "\"\", pt, constant");
   v.require(!regression.student.empty() && regression.student.size() <= 63, "regression.student",
             regression.student, "1 to 63 characters");
-  v.in_range("regression.admittance_lookahead_s", regression.admittance_lookahead_s, 0, 10);
 }
 
 }  // namespace dtr::replay

@@ -96,16 +96,6 @@ struct OutputConfig {
   double health_period_s = 0.5;
 };
 
-// When inputs take effect (InputScheduler): at the first step at least this long after
-// their stamp.
-struct InputDelayConfig {
-  double joint_state_s = 0.02;   // the servo stamps the SYNC of the cycle before it publishes
-  double legs_s = 0.15;          // leg tracks carry their estimate's time (scans - smoother lag)
-  double gains_s = 0.3;          // the coach stamps gains with the figure end it scored
-  double stop_s = 0.005;         // stop requests are stamped when sent
-  double max_ahead_s = 1.0;      // a later stamp is applied at once (a clock ahead)
-};
-
 struct AdmittanceConfig {
   std::string urdf;         // resolved paths (relative ones are relative to the YAML file)
   std::string figures_dir;
@@ -119,7 +109,6 @@ struct AdmittanceConfig {
   GainRateConfig gain_rate;
   SafetyConfig safety;
   StabilityConfig stability;
-  InputDelayConfig input_delay;
   OutputConfig output;
 
   static AdmittanceConfig load_file(const std::string& path);

@@ -26,6 +26,8 @@ DTR_MESSAGE_TRAITS(CoachFeedback)
 DTR_MESSAGE_TRAITS(StopRequest)
 DTR_MESSAGE_TRAITS(Health)
 DTR_MESSAGE_TRAITS(SimGroundTruth)
+DTR_MESSAGE_TRAITS(AdmittanceStepInputs)
+DTR_MESSAGE_TRAITS(CoachStepInput)
 #undef DTR_MESSAGE_TRAITS
 
 }  // namespace dtr

@@ -20,6 +20,8 @@ const char* validate_message(const msg::CoachFeedback& m) noexcept;
 const char* validate_message(const msg::StopRequest& m) noexcept;
 const char* validate_message(const msg::Health& m) noexcept;
 const char* validate_message(const msg::SimGroundTruth& m) noexcept;
+const char* validate_message(const msg::AdmittanceStepInputs& m) noexcept;
+const char* validate_message(const msg::CoachStepInput& m) noexcept;
 
 // Names of the octet-coded values, for logs and the monitor ("?" when out of range).
 const char* figure_name(msg::Figure f) noexcept;        // "forward", "cclf", ...

@@ -22,6 +22,9 @@ inline constexpr TopicSpec kFeedback{"dtr/coach/feedback", "dtr_latched"};
 inline constexpr TopicSpec kStop{"dtr/safety/stop", "dtr_latched"};
 inline constexpr TopicSpec kHealth{"dtr/health", "dtr_health"};
 inline constexpr TopicSpec kSimTruth{"dtr/sim/truth", "dtr_stream"};
+// Diagnostics for dtr-replay --regression: what each core used at each step (recorded).
+inline constexpr TopicSpec kAdmittanceInputs{"dtr/admittance/inputs", "dtr_step_inputs"};
+inline constexpr TopicSpec kCoachInputs{"dtr/coach/inputs", "dtr_step_inputs"};
 
 // The operator's stop requests (StopRequest, the same QoS as kStop): on a secured domain
 // only the operator's certificate may write it, which is what makes a reset the operator's
@@ -31,6 +34,7 @@ inline constexpr TopicSpec kOperatorStop{"dtr/safety/operator", "dtr_latched"};
 
 inline constexpr TopicSpec kAll[] = {kWrench,      kJointState,  kJointCommand, kLaserScan,
                                      kLegTracks,   kCoupleState, kFigureEvent,  kGains,
-                                     kFeedback,    kStop,        kHealth,       kSimTruth};
+                                     kFeedback,    kStop,        kHealth,       kSimTruth,
+                                     kAdmittanceInputs, kCoachInputs};
 
 }  // namespace dtr::topics

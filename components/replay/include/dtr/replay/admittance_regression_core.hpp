@@ -1,29 +1,21 @@
 #pragma once
 // The admittance controller as the regression mode runs it: dtr::admittance::AdmittanceCore
-// stepped the way the DDS shell of dtr-admittance (components/admittance/src/
-// admittance_node.cpp) steps it, on the schedule the recording gives.
+// stepped on exactly the inputs each live step used. dtr-admittance publishes them on
+// dtr/admittance/inputs (msg::AdmittanceStepInputs, one sample per step: header.seq = the
+// step number, header.stamp_ns = the step time; admittance/input_messages.hpp), so whatever
+// reached the live controller late, early or never, the replay steps the core on the same
+// values: exact for every recording that has every step's inputs sample.
 //
-// What the recording says about each live step, and how it is used:
-//  - every step writes one dtr/joints/command whose header.seq is the step number and whose
-//    header.stamp_ns is the step time t: the recorded commands are the schedule (one core
-//    step per recorded command, at its t), and a gap in their seq is a lost step;
-//  - a step triggered by a wrench has t = that wrench's header.stamp_ns (the node drains its
-//    reader and steps on the newest): the wrench input is the recorded wrench with that stamp,
-//    looked up in a window of `lookahead_s` of log time after the command (the recorder may
-//    receive the wrench after the command); a t that is no wrench stamp is a clock step (no
-//    wrench for two periods) and keeps the previous wrench;
-//  - joint states, leg tracks, gains and stop requests go through the node's own
-//    admittance::InputScheduler: each takes effect at the first step at least its
-//    input_delay after its stamp, so the stamps say which step used it. The node counts a
-//    sample that reached it after its due step or never (health counter inputs_late_or_lost); only such a
-//    step cannot be reproduced, and a difference after one is reported with it;
-//  - dtr/couple/state is written on every step number that is a multiple of
-//    output.couple_state_decimation, with seq = step / decimation.
-// Outputs: dtr/joints/command, dtr/couple/state, dtr/lesson/figure and the controller's own
-// dtr/safety/stop requests (recorded samples of other sources on those topics are ignored).
+// Outputs, as the node writes them after each step: dtr/joints/command (seq = step number),
+// dtr/lesson/figure (seq = event number), the controller's own dtr/safety/stop requests (seq
+// after its start-up CLEAR_OWN) and dtr/couple/state on every step number that is a multiple
+// of output.couple_state_decimation (seq = step / decimation). They are matched to the
+// recorded ones by that seq (RegressionCore::keyed_outputs): a best-effort output the
+// recorder lost is skipped and counted, recorded outputs before the first replayed step or
+// after the last one (the controller's final stop commands at exit, written outside a step)
+// are noted, not compared. A recording that lost a step's inputs sample cannot be replayed
+// past it (problem()).
 #include <cstdint>
-#include <deque>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,7 +25,6 @@
 #include "dtr/common/identity.hpp"
 #include "dtr/admittance/admittance_config.hpp"
 #include "dtr/admittance/core_io.hpp"
-#include "dtr/admittance/input_scheduler.hpp"
 #include "dtr/admittance/lesson_plan.hpp"
 #include "dtr/figure_db/figure_database.hpp"
 #include "dtr/replay/regression_core.hpp"
@@ -64,7 +55,7 @@ class AdmittanceRegressionCore : public RegressionCore {
   // The name the node's writers stamp in header.source (its participant name).
   static constexpr const char* kSource = identity::kAdmittance;
 
-  explicit AdmittanceRegressionCore(const AdmittanceSetup& setup, double lookahead_s = 0.05);
+  explicit AdmittanceRegressionCore(const AdmittanceSetup& setup);
   ~AdmittanceRegressionCore() override;
 
   const char* name() const noexcept override { return "admittance"; }
@@ -72,82 +63,38 @@ class AdmittanceRegressionCore : public RegressionCore {
   const std::vector<std::string>& output_topics() const noexcept override { return outputs_; }
   void feed(const std::string& topic, std::uint64_t log_time_ns, const std::uint8_t* data,
             std::size_t size, std::vector<CoreOutput>& out) override;
-  void finish(std::vector<CoreOutput>& out) override;
   bool own_output(const std::string& topic, const std::uint8_t* data, std::size_t size) const override;
-  bool startup_output(const std::string& topic, const tools::Value& recorded) const override;
+  bool keyed_outputs(const std::string& topic) const noexcept override {
+    (void)topic;
+    return true;
+  }
   bool ran() const noexcept override { return steps_ > 0; }
   const std::string& problem() const noexcept override { return problem_; }
   std::string notes() const override;
 
   std::uint64_t steps() const noexcept { return steps_; }
-  std::uint64_t clock_steps() const noexcept { return clock_steps_; }
 
  private:
-  struct Scheduled {
-    std::uint64_t order;     // position of the command in the recording
-    std::uint64_t log_time;
-    std::int64_t t;
-    std::uint64_t seq;
-  };
-  struct WrenchData {
-    std::int64_t stamp_ns = 0;
-    std::array<double, 3> force{};
-    std::array<double, 3> torque{};
-    bool fault = false;
-    std::uint32_t status = 0;
-    std::array<char, 32> frame{};
-  };
-  void run_ready(std::uint64_t now_log, bool all, std::vector<CoreOutput>& out);
-  void run_step(const Scheduled& s, bool wrench_step, std::vector<CoreOutput>& out, bool recorded_command = true);
-  // The node's read_inputs(): reader rejections up to the command, then the scheduler.
-  void read_inputs(const Scheduled& s);
-  void use_wrench(const WrenchData& w);
-  void publish(std::int64_t t, std::uint64_t step_seq, std::vector<CoreOutput>& out, bool command);
+  void publish(std::int64_t t, std::uint64_t step_seq, std::vector<CoreOutput>& out);
 
   AdmittanceSetup setup_;
   std::unique_ptr<admittance::AdmittanceCore> core_;
   std::vector<std::string> inputs_;
   std::vector<std::string> outputs_;
-  std::uint64_t lookahead_ns_;
   unsigned decimation_;
-
-  std::uint64_t order_ = 0;
-  std::deque<Scheduled> schedule_;
-  std::map<std::int64_t, WrenchData> wrenches_;    // valid recorded wrenches by stamp
-  std::deque<std::uint64_t> wrench_rejected_;      // orders of invalid recorded wrenches
-  std::deque<std::uint64_t> joints_rejected_;      // orders of invalid recorded joint states
-  admittance::InputScheduler scheduler_;
-  std::uint64_t late_recorded_ = 0;                // the controller's health inputs_late_or_lost, latest
-  std::uint64_t late_recorded_at_ = 0;             // log time it first became > 0
 
   admittance::CoreInputs in_{};
   admittance::CoreOutputs out_{};
-  std::array<char, 32> frame_name_{};
-  std::size_t frame_id_ = admittance::kNoFrame;
-
-  bool have_first_ = false;
-  std::int64_t first_t_ = 0;
+  msg::AdmittanceStepInputs inputs_msg_;
   std::uint64_t first_seq_ = 0;
   std::uint64_t last_seq_ = 0;
   std::uint64_t steps_ = 0;
-  std::uint64_t clock_steps_ = 0;
-  std::uint64_t lost_steps_ = 0;
   std::uint64_t event_seq_ = 0;
-  std::uint64_t stop_seq_ = 0;
+  std::uint64_t stop_seq_ = 1;  // the node's first stop request is its start-up CLEAR_OWN
   std::uint64_t undecodable_ = 0;
-  std::uint64_t rejected_inputs_ = 0;
+  std::uint64_t others_ = 0;    // inputs samples of another source
   std::string problem_;
-  bool finishing_ = false;
-  std::uint64_t shutdown_log_ = 0;              // log time of the controller's shutdown (0: none)
-  mutable std::uint64_t shutdown_outputs_ = 0;  // its recorded outputs after it, not compared
-  msg::Health health_msg_;
-  std::uint64_t couple_recorded_max_ = 0;  // highest recorded couple-state seq of the controller
 
-  msg::Wrench wrench_msg_;
-  msg::JointState joint_msg_;
-  msg::LegTracks legs_msg_;
-  msg::AdmittanceGains gains_msg_;
-  msg::StopRequest stop_in_msg_;
   msg::JointCommand cmd_msg_;
   msg::CoupleState couple_msg_;
   msg::FigureEvent figure_msg_;

@@ -1,12 +1,13 @@
 #pragma once
 // The coach as the regression mode runs it: dtr::coach::CoachNode (the node logic of
-// `dtr-coach run` without DDS) scoring a fresh student in a temporary database. Inputs:
-// dtr/couple/state and dtr/lesson/figure; outputs: dtr/coach/gains then dtr/coach/feedback
-// per scored figure, dtr/coach/feedback at the lesson end. The start-up outputs of the
-// node (gains and a "no figure yet" feedback, latched) are not reproduced. The inputs go
-// through coach::CoachInputOrder as in `dtr-coach run`, so each figure is scored from the
-// couple states stamped within it; the live coach's health (couple_states_missed,
-// events_late) says whether it saw inputs the recording cannot reproduce.
+// `dtr-coach run` without DDS) scoring a fresh student in a temporary database. Input:
+// dtr/coach/inputs, the couple states and figure events in the order the live node handled
+// them (after its stamp ordering, hold timeouts and journal recovery), so each figure is
+// scored from exactly the couple states the live coach used, whatever it lost or got late.
+// Outputs: dtr/coach/gains then dtr/coach/feedback per scored figure, dtr/coach/feedback at
+// the lesson end. The start-up outputs of the node (gains and a "no figure yet" feedback,
+// latched) are not reproduced. A recording that lost an input sample (a seq gap) cannot be
+// replayed past it (problem()).
 #include <memory>
 #include <set>
 #include <string>
@@ -15,7 +16,6 @@
 #include <dtr/msg/dtr.h>
 
 #include "dtr/coach/coach_config.hpp"
-#include "dtr/coach/coach_input_order.hpp"
 #include "dtr/replay/regression_core.hpp"
 
 namespace dtr::coach {
@@ -37,7 +37,8 @@ class CoachRegressionCore : public RegressionCore {
   void feed(const std::string& topic, std::uint64_t log_time_ns, const std::uint8_t* data,
             std::size_t size, std::vector<CoreOutput>& out) override;
   bool startup_output(const std::string& topic, const tools::Value& recorded) const override;
-  void finish(std::vector<CoreOutput>& out) override;
+  bool ran() const noexcept override { return inputs_fed_ > 0; }
+  const std::string& problem() const noexcept override { return problem_; }
   std::string notes() const override;
 
  private:
@@ -46,22 +47,18 @@ class CoachRegressionCore : public RegressionCore {
   std::string dir_;
   std::unique_ptr<coach::CoachStore> store_;
   std::unique_ptr<coach::CoachNode> node_;
-  coach::CoachInputOrder order_;
-  msg::CoupleState couple_;
-  msg::FigureEvent event_;
-  msg::FigureEvent event_in_;
-  msg::Health health_;
-  std::uint64_t missed_recorded_ = 0;  // the live coach's couple_states_missed, latest
-  std::uint64_t late_recorded_ = 0;    // ... events_late
+  msg::CoachStepInput input_;
   std::set<std::int64_t> end_stamps_;  // stamps of the figure ends fed (gains answer them)
-  msg::CoupleState couple_in_;
+  std::uint64_t inputs_fed_ = 0;
+  std::uint64_t first_seq_ = 0;
+  std::uint64_t last_seq_ = 0;
+  std::string problem_;
   msg::AdmittanceGains gains_;
   msg::CoachFeedback feedback_;
   std::uint64_t undecodable_ = 0;
   std::string last_rejection_;
   std::uint64_t rejections_ = 0;
-  void handle_event(std::vector<CoreOutput>& out);
-  bool handle_next(bool flush, std::vector<CoreOutput>& out);
+  void handle_event(const msg::FigureEvent& e, std::vector<CoreOutput>& out);
 };
 
 }  // namespace dtr::replay

@@ -41,6 +41,15 @@ class RegressionCore {
     (void)size;
     return true;
   }
+  // True: the outputs on `topic` are matched to the recorded ones by their header.seq (the
+  // core gives its outputs the seq the live writer gave them) instead of in order: a recorded
+  // output the replay has no counterpart for (before the first replayed step, after the last)
+  // and a produced one the recording lacks (a best-effort sample the recorder lost) are
+  // counted and noted, not compared.
+  virtual bool keyed_outputs(const std::string& topic) const noexcept {
+    (void)topic;
+    return false;
+  }
   // Called once after the last recorded message: outputs the core still holds back.
   virtual void finish(std::vector<CoreOutput>& out) { (void)out; }
   // False when the recording gave the core nothing to run on (its recorded outputs are then

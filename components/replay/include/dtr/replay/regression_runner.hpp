@@ -43,10 +43,12 @@ class RegressionRunner {
   struct Recorded {
     std::vector<std::uint8_t> payload;
     std::uint64_t log_time;
+    std::uint64_t key = 0;  // header.seq on a keyed stream
   };
   struct Produced {
     std::vector<std::uint8_t> payload;
     std::uint64_t after_log_time;  // the input that caused it
+    std::uint64_t key = 0;
   };
   struct Stream {  // one output topic of one core
     RegressionCore* core;
@@ -57,8 +59,13 @@ class RegressionRunner {
     std::size_t prod_head = 0;
     std::uint64_t matched = 0;
     bool produced_any = false;
+    bool keyed = false;               // matched by header.seq (RegressionCore::keyed_outputs)
+    std::uint64_t unrecorded = 0;     // keyed: produced outputs the recording lacks (lost by the recorder)
+    std::uint64_t before_first = 0;   // keyed: recorded outputs before the first produced one
+    std::uint64_t last_key = 0;       // keyed: key of the last compared output
   };
   bool match(Stream& s, RegressionResult& r);
+  static std::uint64_t key_of(const std::vector<std::uint8_t>& payload);
   bool equal_fast(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) const;
 
   std::vector<std::unique_ptr<RegressionCore>> cores_;

@@ -21,7 +21,6 @@ struct ReplayConfig {
     std::string student;                     // name of the fresh student the coach core scores
     std::string admittance_config;           // "" = config/admittance.yaml
     std::string admittance_lesson;           // "" = the recording's lesson.yaml attachment, else the configuration's lesson
-    double admittance_lookahead_s = 0.05;    // how long after a command its wrench may be recorded (log time)
   } regression;
 
   static ReplayConfig load_file(const std::string& path);
