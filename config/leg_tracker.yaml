@@ -108,9 +108,8 @@ tracker:
   # newest scan, stamped with that step's time (its positions, velocities, states and
   # confidences), the positions and velocities smoothed with the detections up to the newest
   # scan (Rauch-Tung-Striebel over the filters' last steps). A live reader sees the legs
-  # lag_s later; dtr-admittance applies a leg track input_delay.legs_s (0.15 s) after its
-  # stamp (legs as old as with 0 there), so the track must reach it within 0.15 s - lag_s of
-  # its stamp. 0: the filters' output at the newest scan, as before (velocity 9.6 cm/s RMSE
+  # lag_s later, as does dtr-admittance (it applies a track at its first step after it
+  # arrives). 0: the filters' output at the newest scan, as before (velocity 9.6 cm/s RMSE
   # on the benchmark; 0.05: 3.3 cm/s).
   smoother:
     lag_s: 0.05               # s, 0..0.1 (0.05: 2 scans at 40 Hz)

@@ -29,3 +29,15 @@ add_dependencies(test_replay_process dtr-replay dtr-record dtr-monitor dtr_test_
 if(TARGET dtr-coach)
   add_dependencies(test_replay_process dtr-coach)
 endif()
+
+# A live lesson recorded on a loaded machine (two CPU hogs started by the test) replays
+# exactly: ~40 s (a 2-figure lesson, every component a process, and its replay).
+dtr_add_test(replay_loaded SOURCES replay_loaded_test.cpp DEPS dtr::mcap dtr::dds_tools
+  LABELS tools TIMEOUT 300)
+target_include_directories(test_replay_loaded PRIVATE ${DTR_REPLAY_TEST_INCLUDES})
+foreach(exe dtr-launch dtr-sim dtr-ft-sensor dtr-joint-servo dtr-leg-tracker dtr-admittance dtr-coach dtr-face
+        dtr-record dtr-replay dtr-figure-db)
+  if(TARGET ${exe})
+    add_dependencies(test_replay_loaded ${exe})
+  endif()
+endforeach()

@@ -85,6 +85,8 @@ TEST(ReplayGolden, ATamperedRecordingFailsNamingTimeTopicAndField) {
 }
 
 const std::string kAdmittanceGolden = std::string(DTR_SOURCE_DIR) + "/tests/replay/golden/admittance_lesson.mcap";
+// A step of the golden lesson's first figure (its Fi counts once the lesson runs).
+constexpr int kInFirstFigure = 9000;
 
 // The simulated lesson (dtr-launch lesson, every component a process) through the admittance
 // and coach cores: every recorded output of both is reproduced exactly.
@@ -148,25 +150,20 @@ TEST(ReplayGolden, AChangedAdmittanceOutputIsReportedWithTimeTopicAndField) {
   EXPECT_NE(out.find("on dtr/couple/state, output #360 of core admittance: field phase: recorded"), std::string::npos)
       << out;
 
-  // A changed input: the wrench of one step, and the step's command differs.
+  // A changed input: the wrench one step used (its recorded inputs), and the step's command
+  // differs.
   const std::string bad_wrench = dir + "/bad_wrench.mcap";
-  int n = 0;
-  rewrite(kAdmittanceGolden, bad_wrench, [&](const std::string& t, std::vector<std::uint8_t>& b, int) {
-    if (t != "dtr/ft/wrench" || ++n != 9000) return;  // in the first figure (Fi counts once the lesson runs)
-    msg::Wrench w;
-    ASSERT_TRUE(tools::deserialize_payload(b.data(), b.size(), w));
-    w.force()[0] += 5.0;
-    ASSERT_TRUE(tools::serialize_payload(w, b));
-  });
+  tamper<msg::AdmittanceStepInputs>(kAdmittanceGolden, bad_wrench, "dtr/admittance/inputs", kInFirstFigure,
+                                    [](msg::AdmittanceStepInputs& in) { in.ft_wrench().force()[0] += 5.0; });
   EXPECT_EQ(run(replay({bad_wrench, "--regression", "--cores", "admittance"}), dir, 120, &out, &err), 1)
       << out << err;
   EXPECT_NE(out.find("on dtr/joints/command, output #"), std::string::npos) << out;
   EXPECT_NE(out.find("field velocity["), std::string::npos) << out;
 }
 
-// Copies the golden lesson without the commands number [first, last) and without the
-// wrenches number [wfirst, wlast) (1-based, recording order).
-void drop(const std::string& out, int first, int last, int wfirst, int wlast) {
+// Copies the golden lesson without the samples number [first, last) of `topic` (1-based,
+// recording order).
+void drop(const std::string& out, const std::string& topic, int first, int last) {
   mcap::McapReader r;
   r.open(kAdmittanceGolden);
   mcap::McapWriter w;
@@ -176,10 +173,9 @@ void drop(const std::string& out, int first, int last, int wfirst, int wlast) {
   r.read([](const mcap::MessageView&) { return false; });
   ASSERT_FALSE(r.attachments().empty());
   for (const auto& a : r.attachments()) w.add_attachment(a.name, a.media_type, a.log_time, a.create_time, a.data);
-  int commands = 0, wrenches = 0;
+  int n = 0;
   r.read([&](const mcap::MessageView& m) {
-    if (m.channel->topic == "dtr/joints/command" && ++commands >= first && commands < last) return true;
-    if (m.channel->topic == "dtr/ft/wrench" && ++wrenches >= wfirst && wrenches < wlast) return true;
+    if (m.channel->topic == topic && ++n >= first && n < last) return true;
     if (!ids.count(m.channel->id)) {
       const auto& s = r.schemas().at(m.channel->schema_id);
       ids[m.channel->id] = w.add_channel(w.add_schema(s.name, s.encoding, s.data), m.channel->topic,
@@ -191,42 +187,21 @@ void drop(const std::string& out, int first, int last, int wfirst, int wlast) {
   ASSERT_TRUE(w.close());
 }
 
-TEST(ReplayGolden, LostAdmittanceCommandsAreReconstructedFromTheWrenchesOrNamed) {
+TEST(ReplayGolden, OutputsTheRecorderLostAreSkippedAndLostInputsAreNamed) {
   const std::string dir = temp_dir("golden-adm-lost");
   std::string out, err;
-  // Three commands lost by the recorder: the three unused wrench stamps between their
-  // neighbours are their steps; the rest is compared as usual.
-  drop(dir + "/lost.mcap", 3000, 3003, 0, 0);
+  // Three commands lost by the recorder: the replay has them (it steps on the inputs) and
+  // skips them, matching the others by seq.
+  drop(dir + "/lost.mcap", "dtr/joints/command", 3000, 3003);
   ASSERT_EQ(run(replay({dir + "/lost.mcap", "--regression", "--cores", "admittance"}), dir, 120, &out, &err), 0)
       << out << err;
-  EXPECT_NE(out.find("dtr/joints/command 9376"), std::string::npos) << out;
-  EXPECT_NE(err.find("3 whose command the recording lost"), std::string::npos) << err;
-  // Their wrenches lost too: which steps ran cannot be known; the core says so.
-  int first_wrench = 0;
-  std::int64_t stamp = 0;  // of command #3000 = its step's wrench
-  for (int pass = 0; pass < 2; ++pass) {
-    mcap::McapReader r;
-    r.open(kAdmittanceGolden);
-    int commands = 0, wrenches = 0;
-    r.read([&](const mcap::MessageView& m) {
-      tools::SampleHeaderView h;
-      if (!tools::read_sample_header(m.data, m.size, h)) return true;
-      if (pass == 0 && m.channel->topic == "dtr/joints/command" && ++commands == 3000) {
-        stamp = h.stamp_ns;
-        return false;
-      }
-      if (pass == 1 && m.channel->topic == "dtr/ft/wrench" && (++wrenches, h.stamp_ns == stamp)) {
-        first_wrench = wrenches;
-        return false;
-      }
-      return true;
-    });
-  }
-  ASSERT_GT(first_wrench, 0);
-  drop(dir + "/lost2.mcap", 3000, 3003, first_wrench, first_wrench + 1);
+  EXPECT_NE(out.find("regression: identical"), std::string::npos) << out;
+  EXPECT_NE(err.find("dtr/joints/command: 3 replayed output(s) the recording lacks"), std::string::npos) << err;
+  // Three steps' inputs lost: the core cannot go on from there and says so.
+  drop(dir + "/lost2.mcap", "dtr/admittance/inputs", 3000, 3003);
   EXPECT_EQ(run(replay({dir + "/lost2.mcap", "--regression", "--cores", "admittance"}), dir, 120, &out, &err), 1)
       << out << err;
-  EXPECT_NE(out.find("core admittance cannot replay this recording: the recording lost 3 dtr/joints/command"),
+  EXPECT_NE(out.find("core admittance cannot replay this recording: the recording lost the inputs of step(s) "),
             std::string::npos)
       << out;
 }

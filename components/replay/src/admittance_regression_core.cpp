@@ -39,9 +39,11 @@ AdmittanceRegressionCore::AdmittanceRegressionCore(const AdmittanceSetup& setup)
 
 AdmittanceRegressionCore::~AdmittanceRegressionCore() = default;
 
-bool AdmittanceRegressionCore::own_output(const std::string&, const std::uint8_t* data, std::size_t size) const {
+bool AdmittanceRegressionCore::own_output(const std::string& topic, const std::uint8_t* data, std::size_t size) const {
   tools::SampleHeaderView h;
-  return tools::read_sample_header(data, size, h) && h.source == kSource;
+  if (!tools::read_sample_header(data, size, h) || h.source != kSource) return false;
+  // The node's first stop request is the CLEAR_OWN it writes when it starts, before any step.
+  return !(topic == topics::kStop.name && h.seq == 1);
 }
 
 void AdmittanceRegressionCore::feed(const std::string& topic, std::uint64_t, const std::uint8_t* data,

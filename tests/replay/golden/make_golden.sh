@@ -10,7 +10,7 @@ build=${1:?usage: make_golden.sh BUILD_DIR [OUT.mcap]}
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../../.." && pwd)
 out=${2:-$here/coach_lesson.mcap}
-domain=$((30 + $$ % 150))
+domain=${DTR_GOLDEN_DOMAIN:-$((30 + $$ % 150))}
 qos=$root/config/qos/loopback.xml
 tmp=$(mktemp -d /tmp/dtr-golden-XXXXXX)
 trap 'kill $rec $coach 2>/dev/null || true; rm -rf "$tmp"' EXIT
