@@ -97,7 +97,9 @@ TEST(ReplayLive, ALessonRecordedOnALoadedMachineReplaysExactly) {
   EXPECT_NE(out.find("dtr/joints/command"), std::string::npos) << out;
   EXPECT_NE(out.find("dtr/coach/gains"), std::string::npos) << out;
   std::string cmd = "rm -rf '" + dir + "'";
-  if (!HasFailure()) EXPECT_EQ(std::system(cmd.c_str()), 0);
+  if (!HasFailure()) {
+    EXPECT_EQ(std::system(cmd.c_str()), 0);
+  }
 }
 
 }  // namespace
