@@ -313,7 +313,7 @@ inline void fill(msg::AdmittanceStepInputs& m, std::uint32_t i) {
 inline bool matches(const msg::AdmittanceStepInputs& m, std::uint32_t i) {
   msg::AdmittanceStepInputs e;
   fill(e, i);
-  return m.ft_wrench() == e.wrench() && m.joints() == e.joints() && m.gains() == e.gains() && m.legs() == e.legs() &&
+  return m.ft_wrench() == e.ft_wrench() && m.joints() == e.joints() && m.gains() == e.gains() && m.legs() == e.legs() &&
          m.stops() == e.stops() && m.stop_count() == e.stop_count() && m.stops_lost() == e.stops_lost() && m.header().stamp_ns() == e.header().stamp_ns();
 }
 

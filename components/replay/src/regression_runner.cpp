@@ -29,6 +29,7 @@ RegressionRunner::RegressionRunner(std::vector<std::unique_ptr<RegressionCore>> 
       s->core = c.get();
       s->topic = t;
       s->keyed = c->keyed_outputs(t);
+      s->by_stamp = s->keyed && c->key_by_stamp(t);
       streams_.push_back(std::move(s));
     }
   }
@@ -86,6 +87,12 @@ bool RegressionRunner::match(Stream& s, RegressionResult& r) {
         pop_produced();
         continue;
       }
+      if (s.matched > 0 && rec.key == s.last_key) {
+        // The writer's republish of its latest sample (a latched topic, on a reader match).
+        ++s.repeats;
+        pop_recorded();
+        continue;
+      }
       if (s.matched == 0) {
         // Written before the first step the replay has (the start-up request, history).
         ++s.before_first;
@@ -137,9 +144,10 @@ bool RegressionRunner::match(Stream& s, RegressionResult& r) {
   return true;
 }
 
-std::uint64_t RegressionRunner::key_of(const std::vector<std::uint8_t>& payload) {
+std::uint64_t RegressionRunner::key_of(const std::vector<std::uint8_t>& payload, bool by_stamp) {
   tools::SampleHeaderView h;
-  return tools::read_sample_header(payload.data(), payload.size(), h) ? h.seq : 0;
+  if (!tools::read_sample_header(payload.data(), payload.size(), h)) return 0;
+  return by_stamp ? static_cast<std::uint64_t>(h.stamp_ns) : h.seq;
 }
 
 RegressionResult RegressionRunner::run(mcap::McapReader& reader) {
@@ -174,7 +182,7 @@ RegressionResult RegressionRunner::run(mcap::McapReader& reader) {
       Stream* s = stream_of(c, o.topic);
       if (s == nullptr) continue;
       s->produced_any = true;
-      const std::uint64_t key = s->keyed ? key_of(o.payload) : 0;
+      const std::uint64_t key = s->keyed ? key_of(o.payload, s->by_stamp) : 0;
       s->produced.push_back(Produced{std::move(o.payload), after, key});
       if (!match(*s, r)) return false;
     }
@@ -205,7 +213,7 @@ RegressionResult RegressionRunner::run(mcap::McapReader& reader) {
           ++r.skipped_other;
           continue;
         }
-        if (!s->keyed && !s->produced_any && s->prod_head == s->produced.size()) {
+        if (!s->produced_any && s->prod_head == s->produced.size()) {
           const tools::TypeInfo* type = reg.by_topic(topic);
           tools::Value v;
           if (type && reg.decoder().decode(type->name, m.data, m.size, v).empty() &&
@@ -215,7 +223,7 @@ RegressionResult RegressionRunner::run(mcap::McapReader& reader) {
           }
         }
         s->recorded.push_back(Recorded{std::vector<std::uint8_t>(m.data, m.data + m.size), m.log_time, 0});
-        if (s->keyed) s->recorded.back().key = key_of(s->recorded.back().payload);
+        if (s->keyed) s->recorded.back().key = key_of(s->recorded.back().payload, s->by_stamp);
         if (!match(*s, r)) return false;
       }
     }
@@ -253,13 +261,16 @@ RegressionResult RegressionRunner::run(mcap::McapReader& reader) {
       // Recorded outputs after the last produced one: written outside the steps the replay
       // has (after the last); produced ones after the last recorded: the recording ended.
       std::uint64_t after = 0, cut = 0;
-      for (std::size_t i = s->rec_head; i < s->recorded.size(); ++i) after += s->recorded[i].key > s->last_key ? 1 : 0;
+      for (std::size_t i = s->rec_head; i < s->recorded.size(); ++i) after += s->recorded[i].key >= s->last_key ? 1 : 0;
       for (std::size_t i = s->prod_head; i < s->produced.size(); ++i) cut += s->produced[i].key > s->last_key ? 1 : 0;
       if (after == s->recorded.size() - s->rec_head && cut == s->produced.size() - s->prod_head) {
         const std::string who = std::string(s->core->name()) + ": " + s->topic + ": ";
         if (s->unrecorded > 0) {
           r.notes.push_back(who + std::to_string(s->unrecorded) +
                             " replayed output(s) the recording lacks (lost by the recorder), not compared");
+        }
+        if (s->repeats > 0) {
+          r.notes.push_back(who + std::to_string(s->repeats) + " recorded repeat(s) of the output before (a republish), not compared");
         }
         if (s->before_first > 0) {
           r.notes.push_back(who + std::to_string(s->before_first) +

@@ -38,6 +38,17 @@ class CoachRegressionCore : public RegressionCore {
             std::size_t size, std::vector<CoreOutput>& out) override;
   bool startup_output(const std::string& topic, const tools::Value& recorded) const override;
   bool ran() const noexcept override { return inputs_fed_ > 0; }
+  // Gains and feedback answer a figure end and carry its stamp: matched by it, so an answer
+  // the recorder did not get (a latched keep-last-1 topic: a reader that fell behind gets the
+  // newest only) is skipped, not a difference.
+  bool keyed_outputs(const std::string& topic) const noexcept override {
+    (void)topic;
+    return true;
+  }
+  bool key_by_stamp(const std::string& topic) const noexcept override {
+    (void)topic;
+    return true;
+  }
   const std::string& problem() const noexcept override { return problem_; }
   std::string notes() const override;
 

@@ -50,6 +50,13 @@ class RegressionCore {
     (void)topic;
     return false;
   }
+  // With keyed_outputs: the key is header.stamp_ns instead of header.seq (outputs whose writer
+  // also republishes, like the coach's latched answers; a recorded repeat of the last compared
+  // key is skipped).
+  virtual bool key_by_stamp(const std::string& topic) const noexcept {
+    (void)topic;
+    return false;
+  }
   // Called once after the last recorded message: outputs the core still holds back.
   virtual void finish(std::vector<CoreOutput>& out) { (void)out; }
   // False when the recording gave the core nothing to run on (its recorded outputs are then

@@ -60,12 +60,14 @@ class RegressionRunner {
     std::uint64_t matched = 0;
     bool produced_any = false;
     bool keyed = false;               // matched by header.seq (RegressionCore::keyed_outputs)
+    bool by_stamp = false;            // ... by header.stamp_ns (RegressionCore::key_by_stamp)
+    std::uint64_t repeats = 0;        // keyed: recorded repeats of the last compared key
     std::uint64_t unrecorded = 0;     // keyed: produced outputs the recording lacks (lost by the recorder)
     std::uint64_t before_first = 0;   // keyed: recorded outputs before the first produced one
     std::uint64_t last_key = 0;       // keyed: key of the last compared output
   };
   bool match(Stream& s, RegressionResult& r);
-  static std::uint64_t key_of(const std::vector<std::uint8_t>& payload);
+  static std::uint64_t key_of(const std::vector<std::uint8_t>& payload, bool by_stamp);
   bool equal_fast(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) const;
 
   std::vector<std::unique_ptr<RegressionCore>> cores_;
