@@ -79,7 +79,7 @@ TEST_P(FoxgloveReaders, OpenTheFileAndDecodeEveryMessageLikeWeDo) {
   EXPECT_EQ(summary.find("indexed.attachments[0]")->as_string(), "record.yaml");
   const Value* channels = summary.find("channels");
   ASSERT_NE(channels, nullptr);
-  EXPECT_EQ(channels->fields().size(), 12u);
+  EXPECT_EQ(channels->fields().size(), 14u);
   for (const auto& [topic, ch] : channels->fields()) {
     EXPECT_EQ(ch.find("count")->as_uint(), kPerType) << topic;
     EXPECT_EQ(ch.find("schemaEncoding")->as_string(), "omgidl");

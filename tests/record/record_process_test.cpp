@@ -67,7 +67,7 @@ TEST(RecordProcess, RecordsEverySampleOfEveryTopicWithoutLoss) {
     return true;
   });
   ASSERT_TRUE(rep.ok()) << rep.problem;
-  EXPECT_EQ(next.size(), 12u);
+  EXPECT_EQ(next.size(), 14u);
   for (const auto& [topic, n] : next) {
     EXPECT_EQ(n, 300u) << topic;
     EXPECT_EQ(bad[topic], 0u) << topic << ": samples out of order, altered or lost";

@@ -300,7 +300,7 @@ TEST(ReplayProcess, RecordReplayRecordGivesTheSameMessages) {
   }
   const auto pa = payloads(a, "dtr-test-publisher");
   const auto pb = payloads(b, "dtr-test-publisher");
-  EXPECT_EQ(pa.size(), 12u);
+  EXPECT_EQ(pa.size(), 14u);  // every topic of the table
   for (const auto& [topic, list] : pa) {
     ASSERT_TRUE(pb.count(topic)) << topic << " was not replayed";
     EXPECT_EQ(list.size(), 50u) << topic;
