@@ -308,8 +308,9 @@ TEST(RegressionRunner, ATruncatedRecordingIsComparedUpToItsEnd) {
   EXPECT_NE(r.file_problem.find("truncated"), std::string::npos) << r.file_problem;
 }
 
-// The coach's node logic: a recording made from CoachNode's own outputs replays identically,
-// and a changed gain is found.
+// The coach's node logic: a recording made from CoachNode's own outputs, with its inputs on
+// dtr/coach/inputs in the order it handled them, replays identically, and a changed gain is
+// found.
 TEST(CoachRegressionCore, ReproducesTheNodesOutputsAndFindsAChangedGain) {
   const std::string dir = testing::temp_dir("regr-coach");
   const coach::CoachConfig cfg = coach::CoachConfig::paper_defaults();
@@ -328,6 +329,14 @@ TEST(CoachRegressionCore, ReproducesTheNodesOutputsAndFindsAChangedGain) {
     // and feedback are recorded after 11 more states.
     constexpr std::uint64_t kStep = 10'000'000;
     std::uint64_t t = 100 * kStep;
+    std::uint64_t seq = 0;
+    msg::CoachStepInput in;
+    in.header().source("coach");
+    auto record_input = [&](std::uint64_t at) {
+      in.header().seq(++seq);
+      in.header().stamp_ns(static_cast<std::int64_t>(at));
+      rec.add("dtr/coach/inputs", in, at);
+    };
     auto couple = [&](double err) {
       msg::CoupleState s;
       s.header().stamp_ns(static_cast<std::int64_t>(t));
@@ -337,6 +346,9 @@ TEST(CoachRegressionCore, ReproducesTheNodesOutputsAndFindsAChangedGain) {
       s.xd_dot(xd);
       s.x_dot(x);
       rec.add("dtr/couple/state", s, t);
+      in.kind(msg::COACH_INPUT_COUPLE);
+      in.couple_state(s);
+      record_input(t);
       t += kStep;
       return s;
     };
@@ -346,11 +358,17 @@ TEST(CoachRegressionCore, ReproducesTheNodesOutputsAndFindsAChangedGain) {
       e.figure(static_cast<msg::Figure>(msg::FIG_FORWARD + k));
       e.header().stamp_ns(static_cast<std::int64_t>(t));
       rec.add("dtr/lesson/figure", e, t);
+      in.kind(msg::COACH_INPUT_EVENT);
+      in.figure_event(e);
+      record_input(t);
       node.on_figure_event(e, g, f);
       for (int i = 0; i < 30; ++i) EXPECT_EQ(node.on_couple_state(couple(0.01 * (k + 1) + 0.001 * i)), nullptr);
       e.kind(msg::FIGURE_END);
       e.header().stamp_ns(static_cast<std::int64_t>(t));
       rec.add("dtr/lesson/figure", e, t);
+      in.kind(msg::COACH_INPUT_EVENT);
+      in.figure_event(e);
+      record_input(t);
       EXPECT_TRUE(node.on_figure_event(e, g, f).scored);
       for (int i = 0; i < 11; ++i) EXPECT_EQ(node.on_couple_state(couple(0.0)), nullptr);  // between figures
       if (tamper && k == 2) {
