@@ -10,6 +10,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <sstream>
 #include <string>
@@ -26,7 +27,11 @@ namespace fdds = eprosima::fastdds::dds;
 
 constexpr std::uint32_t kCount = 1000;
 
-int test_domain() { return 100 + static_cast<int>(getpid() % 100); }
+// DTR_TEST_DOMAIN=D (a shared machine): D and D + 1.
+int test_domain() {
+  if (const char* d = std::getenv("DTR_TEST_DOMAIN")) return std::atoi(d);
+  return 100 + static_cast<int>(getpid() % 100);
+}
 std::string qos_file() { return std::string(DTR_CONFIG_DIR) + "/qos/loopback.xml"; }
 
 struct Child {

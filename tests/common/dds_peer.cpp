@@ -82,6 +82,8 @@ int main(int argc, char** argv) {
     report(couple); report(figure); report(gains); report(feedback); report(stop);
     report(health);
     report(truth);
+    report(adm_inputs);
+    report(coach_inputs);
     std::fflush(stdout);
     return ok ? 0 : 1;
   } catch (const std::exception& e) {

@@ -302,11 +302,12 @@ inline void fill(msg::AdmittanceStepInputs& m, std::uint32_t i) {
   m.legs().partner_velocity({-value(i, 1), -value(i, 2)});
   m.legs().confidence(0.5);
   m.stop_count(static_cast<std::uint8_t>(i % 5));
-  for (std::uint32_t k = 0; k < m.stop_count(); ++k) {
-    m.stops()[k].source("source-" + std::to_string(k));
-    m.stops()[k].command(static_cast<msg::StopCommand>((i + k) % 3));
-    m.stops()[k].reason(static_cast<msg::StopReason>((i + k) % 10));
-    m.stops()[k].detail("stop " + std::to_string(i));
+  for (std::uint32_t k = 0; k < 4; ++k) {  // the unused entries empty (the sample is reused)
+    const bool used = k < m.stop_count();
+    m.stops()[k].source(used ? "source-" + std::to_string(k) : std::string());
+    m.stops()[k].command(used ? static_cast<msg::StopCommand>((i + k) % 3) : msg::STOP_CMD_STOP);
+    m.stops()[k].reason(used ? static_cast<msg::StopReason>((i + k) % 10) : msg::STOP_NONE);
+    m.stops()[k].detail(used ? "stop " + std::to_string(i) : std::string());
   }
   m.stops_lost(i % 11 == 0);
 }
