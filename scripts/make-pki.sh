@@ -147,15 +147,15 @@ publishes() {  # what each identity may write
     ft_sensor)   echo "dtr/ft/wrench dtr/safety/stop dtr/health" ;;
     joint_servo) echo "dtr/joints/state dtr/safety/stop dtr/health" ;;
     leg_tracker) echo "dtr/legs dtr/laser/scan dtr/safety/stop dtr/health" ;;
-    admittance)  echo "dtr/joints/command dtr/couple/state dtr/lesson/figure dtr/safety/stop dtr/health" ;;
-    coach)       echo "dtr/coach/gains dtr/coach/feedback dtr/safety/stop dtr/health" ;;
+    admittance)  echo "dtr/joints/command dtr/couple/state dtr/lesson/figure dtr/admittance/inputs dtr/safety/stop dtr/health" ;;
+    coach)       echo "dtr/coach/gains dtr/coach/feedback dtr/coach/inputs dtr/safety/stop dtr/health" ;;
     face)        echo "dtr/safety/stop dtr/health" ;;
     sim)         echo "dtr/sim/truth dtr/safety/stop dtr/health" ;;
     launcher)    echo "dtr/safety/stop dtr/health" ;;
     monitor)     echo "" ;;
     recorder)    echo "dtr/health" ;;
     foxglove)    echo "dtr/health" ;;
-    replay)      echo "dtr/ft/wrench dtr/joints/state dtr/laser/scan dtr/legs dtr/couple/state dtr/lesson/figure dtr/sim/truth dtr/health" ;;
+    replay)      echo "dtr/ft/wrench dtr/joints/state dtr/laser/scan dtr/legs dtr/couple/state dtr/lesson/figure dtr/admittance/inputs dtr/sim/truth dtr/health" ;;
     operator)    echo "dtr/safety/operator" ;;
     *) echo "make-pki.sh: no permissions for identity '$1'" >&2; exit 1 ;;
   esac
