@@ -5,7 +5,10 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <vector>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -395,6 +398,49 @@ TEST(RobotModel, MotionSpaceInertiaDiagonalIsTheFullOnesBitForBit) {
     const Eigen::Matrix<double, 7, 7> M = m.motion_space_inertia(q);
     const std::array<double, 7> d = m.motion_space_inertia_diagonal(q);
     for (Eigen::Index i = 0; i < 7; ++i) ASSERT_EQ(d[static_cast<std::size_t>(i)], M(i, i)) << "trial " << trial << " axis " << i;
+  }
+}
+
+TEST(RobotModel, MotionSpaceInertiaDiagonalWithJointsAtZeroIsTheFullOnesBitForBit) {
+  // The terms of the frames whose joints are all at +0.0 come from q = 0, computed once (the
+  // controller passes the wheels as 0): every mix of joints at +0.0, -0.0 and random values.
+  const RobotModel& m = model();
+  std::mt19937 rng(31);
+  for (int trial = 0; trial < 2000; ++trial) {
+    JointPositions q = random_q(rng);
+    const unsigned zero_mask = static_cast<unsigned>(trial) % 128u;
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      if (zero_mask & (1u << j)) q[j] = (trial / 128) % 2 == 0 ? 0.0 : -0.0;
+    }
+    const Eigen::Matrix<double, 7, 7> M = m.motion_space_inertia(q);
+    const std::array<double, 7> d = m.motion_space_inertia_diagonal(q);
+    for (Eigen::Index i = 0; i < 7; ++i) {
+      ASSERT_EQ(std::memcmp(&d[static_cast<std::size_t>(i)], &M(i, i), sizeof(double)), 0)
+          << "trial " << trial << " axis " << i << ": " << d[static_cast<std::size_t>(i)] << " vs " << M(i, i);
+    }
+  }
+}
+
+TEST(RobotModel, FramesInBaseIsFrameInBaseBitForBit) {
+  const RobotModel& m = model();
+  std::mt19937 rng(37);
+  std::vector<RobotModel::FrameId> ids;
+  for (RobotModel::FrameId i = 0; i < m.frames().size(); ++i) ids.push_back(i);
+  ids.push_back(m.frames().size());  // unknown: NaN, as frame_in_base()
+  std::vector<Eigen::Isometry3d> out(ids.size());
+  for (int trial = 0; trial < 500; ++trial) {
+    const JointPositions q = random_q(rng);
+    std::shuffle(ids.begin(), ids.end(), rng);
+    m.frames_in_base(ids.data(), ids.size(), q, out.data());
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      const Eigen::Isometry3d ref = m.frame_in_base(ids[k], q);
+      if (ids[k] >= m.frames().size()) {
+        EXPECT_TRUE(out[k].matrix().array().isNaN().any());
+        continue;
+      }
+      ASSERT_EQ(std::memcmp(out[k].matrix().data(), ref.matrix().data(), 16 * sizeof(double)), 0)
+          << "trial " << trial << " frame " << m.frame_name(ids[k]);
+    }
   }
 }
 

@@ -28,8 +28,14 @@ Axes WrenchMapper::map(RobotModel::FrameId frame, const std::array<double, 3>& f
     if ((cache_.mask & (1u << j)) && !(q[j] == cache_.q[j])) same = false;
   }
   if (!same) {
-    cache_.sensor = model_.frame_in_base(frame, q);
-    for (std::size_t j = kQ1; j < kAxes; ++j) cache_.joint[j] = model_.frame_in_base(joint_frame_[j], q);
+    // The sensor's frame and the q1..q4 frames in one pass (each joint transform once).
+    std::array<RobotModel::FrameId, 1 + kAxes - kQ1> ids{};
+    std::array<Eigen::Isometry3d, 1 + kAxes - kQ1> in_base;
+    ids[0] = frame;
+    for (std::size_t j = kQ1; j < kAxes; ++j) ids[1 + j - kQ1] = joint_frame_[j];
+    model_.frames_in_base(ids.data(), ids.size(), q, in_base.data());
+    cache_.sensor = in_base[0];
+    for (std::size_t j = kQ1; j < kAxes; ++j) cache_.joint[j] = in_base[1 + j - kQ1];
     cache_.q = q;
     cache_.valid = true;
   }

@@ -8,6 +8,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -486,6 +487,34 @@ Eigen::Isometry3d RobotModel::frame_in_base(FrameId id, const JointPositions& q)
   return t;
 }
 
+void RobotModel::frames_in_base(const FrameId* ids, std::size_t n, const JointPositions& q,
+                                Eigen::Isometry3d* out) const noexcept {
+  constexpr std::size_t kMemo = 64;
+  if (frames_.size() > kMemo) {
+    for (std::size_t k = 0; k < n; ++k) out[k] = frame_in_base(ids[k], q);
+    return;
+  }
+  std::array<Eigen::Isometry3d, kMemo> local_of;
+  std::array<bool, kMemo> known{};
+  for (std::size_t k = 0; k < n; ++k) {
+    const FrameId id = ids[k];
+    if (id >= frames_.size()) {
+      out[k] = nan_isometry();
+      continue;
+    }
+    // As frame_in_base(): t = local(i) * t from the frame up to the base.
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    for (FrameId i = id; i != kBaseFrame; i = frames_[i].parent) {
+      if (!known[i]) {
+        local_of[i] = local(frames_[i], q);
+        known[i] = true;
+      }
+      t = local_of[i] * t;
+    }
+    out[k] = t;
+  }
+}
+
 Eigen::Isometry3d RobotModel::frame_in_base(std::string_view name,
                                             const JointPositions& q) const {
   return frame_in_base(require_frame(name), q);
@@ -526,6 +555,12 @@ namespace {
 // Every frame in the base at q, each from its parent's: one product per frame, not one per
 // frame and ancestor (the controller recomputes Md whenever the arm moves). Up to kFrames on
 // the stack, no allocation; a bigger model does not fit (the caller takes the chain per frame).
+inline std::uint64_t bits_of(double v) noexcept {
+  std::uint64_t b = 0;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
 struct FramesInBaseMemo {
   static constexpr std::size_t kFrames = 64;
 };
@@ -636,6 +671,13 @@ void RobotModel::diagonal_terms(const Frame& f, const Eigen::Isometry3d& t,
   // m(i, i) += sum_k (mass jv(k, i)) jv(k, i), then += sum_k (jw^T I)(i, k) jw(k, i), each
   // sum in the order k = 0, 1, 2 as the coefficient-based products of motion_space_inertia.
   for (Eigen::Index a = 0; a < 7; ++a) {
+    // A column of q1..q4 that does not move the frame is zero: its terms are +-0, which add
+    // nothing to a sum that starts at +0 (a finite q; the caller sums them so).
+    if (a >= static_cast<Eigen::Index>(kQ1) && !(f.moved_by & (1u << a))) {
+      v_out[static_cast<std::size_t>(a)] = 0.0;
+      w_out[static_cast<std::size_t>(a)] = 0.0;
+      continue;
+    }
     double v = (f.mass * jv(0, a)) * jv(0, a);
     v = v + (f.mass * jv(1, a)) * jv(1, a);
     v = v + (f.mass * jv(2, a)) * jv(2, a);
@@ -658,6 +700,24 @@ void RobotModel::precompute_fixed_inertia() {
     if (frames_[i].moved_by != 0) continue;
     FixedInertia& c = fixed_inertia_[i];
     diagonal_terms(frames_[i], frame_in_base(i, JointPositions{}), none, none, c.v, c.w);
+    c.fixed = true;
+  }
+  // The moving frames' terms at q = 0, as motion_space_inertia_diagonal() computes them.
+  zero_inertia_.assign(frames_.size(), FixedInertia{});
+  if (frames_.size() > FramesInBaseMemo::kFrames) return;
+  const JointPositions zero{};
+  FramesInBase in_base(frames_, [&](FrameId c) { return local(frames_[c], zero); });
+  std::array<Eigen::Vector3d, kJointCount> axis{};
+  std::array<Eigen::Vector3d, kJointCount> point{};
+  for (std::size_t j = kQ1; j < kJointCount; ++j) {
+    const Eigen::Isometry3d t = in_base.get(joint_child_[j]);
+    axis[j] = t.linear() * frames_[joint_child_[j]].axis;
+    point[j] = t.translation();
+  }
+  for (FrameId i = 0; i < frames_.size(); ++i) {
+    if (frames_[i].moved_by == 0) continue;
+    FixedInertia& c = zero_inertia_[i];
+    diagonal_terms(frames_[i], in_base.get(i), axis, point, c.v, c.w);
     c.fixed = true;
   }
 }
@@ -686,6 +746,19 @@ std::array<double, 7> RobotModel::motion_space_inertia_diagonal(const JointPosit
       for (std::size_t a = 0; a < 7; ++a) {
         d[a] += fixed_inertia_[i].v[a];
         d[a] += fixed_inertia_[i].w[a];
+      }
+      continue;
+    }
+    bool at_zero = i < zero_inertia_.size() && zero_inertia_[i].fixed;
+    for (std::size_t j = 0; j < kJointCount && at_zero; ++j) {
+      if (frames_[i].moved_by & (1u << j)) at_zero = bits_of(q[j]) == 0;
+    }
+    if (at_zero) {
+      // The joints that move it at +0.0 (the wheels, which the controller passes as 0): the
+      // terms of q = 0, computed once with the same inputs.
+      for (std::size_t a = 0; a < 7; ++a) {
+        d[a] += zero_inertia_[i].v[a];
+        d[a] += zero_inertia_[i].w[a];
       }
       continue;
     }

@@ -88,6 +88,12 @@ Eigen::Vector2d CoupledDynamics::contact_in_base(double q2) const noexcept {
   return q2_axis_ + rot(q2) * (contact0_ - q2_axis_);
 }
 
+Eigen::Vector2d CoupledDynamics::contact_in_base(double cos_q2, double sin_q2) const noexcept {
+  Eigen::Matrix2d r;
+  r << cos_q2, -sin_q2, sin_q2, cos_q2;
+  return q2_axis_ + r * (contact0_ - q2_axis_);
+}
+
 Eigen::Vector3d CoupledDynamics::base_twist(const StateVector& x) const noexcept {
   const Eigen::Vector2d v = rot(-x(ix::rphi)) * Eigen::Vector2d(x(ix::rvx), x(ix::rvy));
   return Eigen::Vector3d(v.x(), v.y(), x(ix::rw));
@@ -272,8 +278,12 @@ void CoupledDynamics::derivative(const StateVector& x, const Trig& tr, const Cou
 }
 
 void CoupledDynamics::step(StateVector& x, const CoupleInputs& in, double dt) const noexcept {
+  step(x, trig_of(x), in, dt);
+}
+
+void CoupledDynamics::step(StateVector& x, const Trig& t0, const CoupleInputs& in,
+                           double dt) const noexcept {
   StateVector k1, k2, k3, k4;
-  const Trig t0 = trig_of(x);
   derivative(x, t0, in, k1);
   derivative(x + 0.5 * dt * k1, shifted(t0, x, k1, 0.5 * dt), in, k2);
   derivative(x + 0.5 * dt * k2, shifted(t0, x, k2, 0.5 * dt), in, k3);
@@ -297,7 +307,11 @@ void CoupledDynamics::step(StateVector& x, const CoupleInputs& in, double dt) co
 }
 
 Interaction CoupledDynamics::contact(const StateVector& x, double contact_scale) const noexcept {
-  const Trig tr = trig_of(x);
+  return contact(x, trig_of(x), contact_scale);
+}
+
+Interaction CoupledDynamics::contact(const StateVector& x, const Trig& tr,
+                                     double contact_scale) const noexcept {
   Interaction i;
   const Eigen::Vector2d pr(x(ix::rx), x(ix::ry));
   const Eigen::Vector2d vr(x(ix::rvx), x(ix::rvy));

@@ -1,17 +1,32 @@
 #include "dtr/sim/world.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace dtr::sim {
 namespace {
-inline Eigen::Matrix2d rot(double a) noexcept {
-  const double c = std::cos(a), s = std::sin(a);
+inline Eigen::Matrix2d rot(double c, double s) noexcept {
   Eigen::Matrix2d r;
   r << c, -s, s, c;
   return r;
 }
+inline std::uint64_t bits(double v) noexcept {
+  std::uint64_t b = 0;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
 }  // namespace
+
+const CoupledDynamics::Trig& World::trig() noexcept {
+  const std::array<std::uint64_t, 3> a{bits(x_(ix::rphi)), bits(x_(ix::q2)), bits(x_(ix::sphi))};
+  if (!trig_valid_ || a != trig_angles_) {
+    trig_ = CoupledDynamics::trig_of(x_);
+    trig_angles_ = a;
+    trig_valid_ = true;
+  }
+  return trig_;
+}
 
 World::World(const RobotModel& model, const PhysicsConfig& physics, const StudentProfile& student,
              const StudentMemory& memory, const Scenario& scenario)
@@ -79,8 +94,8 @@ const WorldOutput& World::step(const DriveCommand& command) noexcept {
     in.joint_enabled[j] = drives_[3 + j].enabled();
   }
 
-  const double phis = x_(ix::sphi);
-  const Eigen::Matrix2d Rs = rot(phis);
+  const CoupledDynamics::Trig tr0 = trig();
+  const Eigen::Matrix2d Rs = rot(tr0.cs, tr0.ss);
   const Eigen::Vector2d vs_b = Rs.transpose() * Eigen::Vector2d(x_(ix::svx), x_(ix::svy));
   const Intention intent = partner_.intend(t, behaviour, {vs_b.x(), vs_b.y(), x_(ix::sw)});
   const Eigen::Vector2d u_w = Rs * Eigen::Vector2d(intent.body_twist[0], intent.body_twist[1]);
@@ -88,13 +103,14 @@ const WorldOutput& World::step(const DriveCommand& command) noexcept {
   in.gait_scale = intent.gait_scale;
   in.contact_scale = intent.contact_scale;
 
-  dynamics_.step(x_, in, dt_);
+  dynamics_.step(x_, tr0, in, dt_);
   ++k_;
 
   const double t1 = time();
   const double phis1 = x_(ix::sphi);
+  const CoupledDynamics::Trig& tr1 = trig();
   const Eigen::Vector2d vs1 = Eigen::Vector2d(x_(ix::svx), x_(ix::svy));
-  const Eigen::Matrix2d Rs1_T = rot(phis1).transpose();
+  const Eigen::Matrix2d Rs1_T = rot(tr1.cs, tr1.ss).transpose();
   const Eigen::Vector2d vs1_b = Rs1_T * vs1;
   gait_.update(t1, dt_, Eigen::Vector2d(x_(ix::sx), x_(ix::sy)), phis1, vs1);
 
@@ -108,12 +124,14 @@ const WorldOutput& World::step(const DriveCommand& command) noexcept {
 }
 
 void World::publish_output(const CoupleInputs& in) noexcept {
-  const Interaction i = diagnostics_ ? dynamics_.interaction(x_, in) : dynamics_.contact(x_, in.contact_scale);
+  const CoupledDynamics::Trig& tr = trig();
+  const Interaction i =
+      diagnostics_ ? dynamics_.interaction(x_, in) : dynamics_.contact(x_, tr, in.contact_scale);
   out_.step = k_;
   out_.time_s = time();
   out_.robot_pose = {x_(ix::rx), x_(ix::ry), x_(ix::rphi)};
   out_.robot_twist = {x_(ix::rvx), x_(ix::rvy), x_(ix::rw)};
-  const Eigen::Matrix2d Rr_T = rot(x_(ix::rphi)).transpose();
+  const Eigen::Matrix2d Rr_T = rot(tr.cr, tr.sr).transpose();
   const Eigen::Vector2d vb2 = Rr_T * Eigen::Vector2d(x_(ix::rvx), x_(ix::rvy));
   const Eigen::Vector3d vb(vb2.x(), vb2.y(), x_(ix::rw));
   out_.base_twist = {vb(0), vb(1), vb(2)};
@@ -138,7 +156,7 @@ void World::publish_output(const CoupleInputs& in) noexcept {
   out_.contact_force = {i.force_on_student.x(), i.force_on_student.y(), i.moment_on_student};
   const Eigen::Vector2d fb = Rr_T * i.force_on_student;
   out_.contact_force_base = {fb.x(), fb.y(), i.moment_on_student};
-  const Eigen::Vector2d cb = dynamics_.contact_in_base(x_(ix::q2));
+  const Eigen::Vector2d cb = dynamics_.contact_in_base(tr.cq, tr.sq);
   out_.contact_point_base = {cb.x(), cb.y(), i.contact_height};
   if (diagnostics_) {
     out_.sensor = dynamics_.sensor_wrench(x_, i);

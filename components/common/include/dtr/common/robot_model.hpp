@@ -107,6 +107,10 @@ class RobotModel {
   // Pose of the frame in base_link.
   Eigen::Isometry3d frame_in_base(std::string_view name, const JointPositions& q) const;
   Eigen::Isometry3d frame_in_base(FrameId id, const JointPositions& q) const noexcept;
+  // frame_in_base() of n frames at once (out[i] for ids[i]), the same bits, each frame's
+  // own joint transform computed once for all of them. noexcept, allocation-free.
+  void frames_in_base(const FrameId* ids, std::size_t n, const JointPositions& q,
+                      Eigen::Isometry3d* out) const noexcept;
   // True when the frame is rigidly fixed to base_link (only fixed joints up to it), e.g.
   // the LRF mounts: then frame_in_base() does not depend on q.
   bool is_fixed_to_base(FrameId id) const noexcept;
@@ -183,6 +187,9 @@ class RobotModel {
                       std::array<double, 7>& v, std::array<double, 7>& w) const noexcept;
   void precompute_fixed_inertia();
   std::vector<FixedInertia> fixed_inertia_;
+  // Every frame's terms at q = 0, used when the joints that move it are at +0.0 (the wheels:
+  // the controller passes their angles as 0): the same inputs, so the same bits.
+  std::vector<FixedInertia> zero_inertia_;
 
   std::string source_;
   std::string robot_name_;

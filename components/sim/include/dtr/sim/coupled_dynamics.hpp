@@ -93,8 +93,12 @@ class CoupledDynamics {
   // Only the contact's forces at a state (force_on_student, moment_on_student, contact and
   // hip points, contact height; the drives' fields left zero).
   Interaction contact(const StateVector& x, double contact_scale) const noexcept;
+  // The same with trig == trig_of(x) (World keeps it per state: the same bits, computed once).
+  Interaction contact(const StateVector& x, const Trig& trig, double contact_scale) const noexcept;
   // One RK4 step of dt, then the joint limits.
   void step(StateVector& x, const CoupleInputs& in, double dt) const noexcept;
+  // The same with trig == trig_of(x).
+  void step(StateVector& x, const Trig& trig, const CoupleInputs& in, double dt) const noexcept;
   Interaction interaction(const StateVector& x, const CoupleInputs& in) const noexcept;
   // Kinetic energy of both bodies and the joints, plus the contact springs' energy (at
   // contact_scale), J.
@@ -107,6 +111,8 @@ class CoupledDynamics {
   Eigen::Vector3d wheel_speeds(const StateVector& x) const noexcept;
   // Contact point of the robot in the base frame at joint q2.
   Eigen::Vector2d contact_in_base(double q2) const noexcept;
+  // The same from cos(q2) and sin(q2).
+  Eigen::Vector2d contact_in_base(double cos_q2, double sin_q2) const noexcept;
 
   // Drive parameters (wheel_1..3, q1..q4) for the reference shaping of each drive.
   const std::array<DriveParams, 7>& drive_params() const noexcept { return drive_; }

@@ -102,6 +102,9 @@ class World {
 
  private:
   void publish_output(const CoupleInputs& in) noexcept;
+  // trig_of(x_), computed once per state (the angles compared bit for bit, so a state set
+  // through mutable_state() is seen): the step, the contact and the outputs share it.
+  const CoupledDynamics::Trig& trig() noexcept;
 
   RobotModel model_;
   PhysicsConfig physics_;
@@ -120,6 +123,9 @@ class World {
   bool triggered_ = false;
   double trigger_s_ = 0.0;
   WorldOutput out_{};
+  CoupledDynamics::Trig trig_{};
+  std::array<std::uint64_t, 3> trig_angles_{};  // bits of rphi, q2, sphi of trig_
+  bool trig_valid_ = false;
 };
 
 }  // namespace dtr::sim
