@@ -21,3 +21,10 @@ if(DTR_BUILD_BENCHMARKS AND EXISTS ${PROJECT_SOURCE_DIR}/bench/admittance/CMakeL
    AND NOT TARGET bench_admittance)
   add_subdirectory(${PROJECT_SOURCE_DIR}/bench/admittance ${CMAKE_BINARY_DIR}/bench/admittance)
 endif()
+
+# The step's hot path (what the fast experiment runner spends its time in, issue 19): -O3
+# (no fast-math, so the same IEEE results: the replay goldens are bit for bit).
+set_source_files_properties(src/admittance_core.cpp src/wrench_mapper.cpp src/admittance_law.cpp
+                            src/command_limiter.cpp src/motion_generator.cpp
+                            src/partner_safety.cpp src/odometry.cpp
+                            PROPERTIES COMPILE_OPTIONS "-O3")

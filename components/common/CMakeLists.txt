@@ -21,3 +21,7 @@ if(DTR_BUILD_BENCHMARKS)
     DTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(bench_security PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endif()
+
+# The motion-space inertia and the frame transforms run in the controller's step (and in the
+# fast experiment runner, issue 19): -O3 (no fast-math, so the same IEEE results).
+set_source_files_properties(src/robot_model.cpp PROPERTIES COMPILE_OPTIONS "-O3")

@@ -6,6 +6,9 @@ dtr_add_library(sim_core
           src/coupled_dynamics.cpp src/partner.cpp src/gait.cpp src/world.cpp
           src/student_store.cpp src/statistics.cpp
   PUBLIC_DEPS dtr::common Eigen3::Eigen)
+# The physics' hot path (the fast experiment runner, issue 19): -O3, no fast-math.
+set_source_files_properties(src/coupled_dynamics.cpp src/world.cpp src/partner.cpp src/gait.cpp
+                            PROPERTIES COMPILE_OPTIONS "-O3")
 
 # The executable needs the emulated devices and, for the experiment runner, the admittance
 # and coach cores. Those live in folders processed after this one (components/sim_* sort

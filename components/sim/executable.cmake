@@ -44,3 +44,7 @@ dtr_add_executable(sim
   DEPS dtr::sim_devices dtr::sim_core dtr::common ${_sim_exp_deps} CLI11::CLI11)
 target_include_directories(dtr-sim PRIVATE ${_sim}/src ${_sim}/include)
 target_compile_definitions(dtr-sim PRIVATE DTR_SIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(EXISTS ${_sim}/src/experiment_runner.cpp)
+  set_source_files_properties(${_sim}/src/experiment_runner.cpp TARGET_DIRECTORY dtr-sim
+                              PROPERTIES COMPILE_OPTIONS "-O3")
+endif()
