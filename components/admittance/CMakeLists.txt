@@ -26,5 +26,7 @@ endif()
 # (no fast-math, so the same IEEE results: the replay goldens are bit for bit).
 set_source_files_properties(src/admittance_core.cpp src/wrench_mapper.cpp src/admittance_law.cpp
                             src/command_limiter.cpp src/motion_generator.cpp
-                            src/partner_safety.cpp src/odometry.cpp
+                            src/partner_safety.cpp src/odometry.cpp src/motion_kinematics.cpp
+                            src/stop_ramp.cpp src/gain_rate_limiter.cpp src/stability_guard.cpp
+                            src/partner_estimator.cpp
                             PROPERTIES COMPILE_OPTIONS "-O3")

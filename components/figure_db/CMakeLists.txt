@@ -11,3 +11,7 @@ dtr_add_library(figure_db
 dtr_add_executable(figure-db
   SOURCES src/main.cpp
   DEPS dtr::figure_db dtr::common CLI11::CLI11)
+
+# Xd'(u) is evaluated at every step of the controller (and of the fast experiment runner,
+# issue 19): -O3, no fast-math (the same results).
+set_source_files_properties(src/figure_profile.cpp PROPERTIES COMPILE_OPTIONS "-O3")

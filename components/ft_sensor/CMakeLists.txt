@@ -33,3 +33,7 @@ if(DTR_BUILD_BENCHMARKS)
     ${CMAKE_BINARY_DIR}/bench)
   add_dependencies(bench_ft_sensor dtr-ft-sensor)
 endif()
+
+# The filter runs at every sample (and every step of the fast experiment runner, issue 19):
+# -O3, no fast-math (the same results).
+set_source_files_properties(src/low_pass_filter.cpp src/biquad.cpp PROPERTIES COMPILE_OPTIONS "-O3")
