@@ -29,4 +29,4 @@ set_source_files_properties(src/admittance_core.cpp src/wrench_mapper.cpp src/ad
                             src/partner_safety.cpp src/odometry.cpp src/motion_kinematics.cpp
                             src/stop_ramp.cpp src/gain_rate_limiter.cpp src/stability_guard.cpp
                             src/partner_estimator.cpp
-                            PROPERTIES COMPILE_OPTIONS "-O3")
+                            PROPERTIES COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")

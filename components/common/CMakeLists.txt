@@ -24,4 +24,4 @@ endif()
 
 # The motion-space inertia and the frame transforms run in the controller's step (and in the
 # fast experiment runner, issue 19): -O3 (no fast-math, so the same IEEE results).
-set_source_files_properties(src/robot_model.cpp PROPERTIES COMPILE_OPTIONS "-O3")
+set_source_files_properties(src/robot_model.cpp PROPERTIES COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")

@@ -14,4 +14,4 @@ dtr_add_executable(figure-db
 
 # Xd'(u) is evaluated at every step of the controller (and of the fast experiment runner,
 # issue 19): -O3, no fast-math (the same results).
-set_source_files_properties(src/figure_profile.cpp PROPERTIES COMPILE_OPTIONS "-O3")
+set_source_files_properties(src/figure_profile.cpp PROPERTIES COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")

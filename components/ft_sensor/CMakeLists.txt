@@ -36,4 +36,4 @@ endif()
 
 # The filter runs at every sample (and every step of the fast experiment runner, issue 19):
 # -O3, no fast-math (the same results).
-set_source_files_properties(src/low_pass_filter.cpp src/biquad.cpp PROPERTIES COMPILE_OPTIONS "-O3")
+set_source_files_properties(src/low_pass_filter.cpp src/biquad.cpp PROPERTIES COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")

@@ -8,7 +8,7 @@ dtr_add_library(sim_core
   PUBLIC_DEPS dtr::common Eigen3::Eigen)
 # The physics' hot path (the fast experiment runner, issue 19): -O3, no fast-math.
 set_source_files_properties(src/coupled_dynamics.cpp src/world.cpp src/partner.cpp src/gait.cpp
-                            PROPERTIES COMPILE_OPTIONS "-O3")
+                            PROPERTIES COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")
 
 # The executable needs the emulated devices and, for the experiment runner, the admittance
 # and coach cores. Those live in folders processed after this one (components/sim_* sort

@@ -46,5 +46,5 @@ target_include_directories(dtr-sim PRIVATE ${_sim}/src ${_sim}/include)
 target_compile_definitions(dtr-sim PRIVATE DTR_SIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(EXISTS ${_sim}/src/experiment_runner.cpp)
   set_source_files_properties(${_sim}/src/experiment_runner.cpp TARGET_DIRECTORY dtr-sim
-                              PROPERTIES COMPILE_OPTIONS "-O3")
+                              PROPERTIES COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")
 endif()
