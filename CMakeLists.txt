@@ -41,6 +41,10 @@ endif()
 
 add_subdirectory(idl)
 add_subdirectory(components)
+# The end-to-end benchmark of the sensor-to-drive path needs every executable (issue 20).
+if(DTR_BUILD_BENCHMARKS AND TARGET dtr-launch)
+  add_subdirectory(bench/e2e)
+endif()
 if(DTR_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

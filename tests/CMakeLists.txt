@@ -1,13 +1,20 @@
-# tests/NAME/ holds the tests of components/NAME; the support library first.
-add_subdirectory(support)
-file(GLOB _dtr_test_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *)
-list(SORT _dtr_test_dirs)
-foreach(dir IN LISTS _dtr_test_dirs)
-  if(DTR_ONLY AND NOT dir IN_LIST DTR_ONLY)
+# tests/NAME/ holds the tests of components/NAME (and the cross-component suites below), in
+# the order of components/CMakeLists.txt; the support library first, version last (it
+# reads the list of every executable). tests/fuzz is the fuzz preset's (top level).
+set(DTR_TEST_DIRS
+  support
+  common canopen scip ft_sensor joint_servo leg_tracker
+  admittance coach face
+  monitor record replay foxglove
+  launch sim
+  interop security                        # across components: Cyclone DDS interop, DDS Security
+  version)
+foreach(dir IN LISTS DTR_TEST_DIRS)
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    message(FATAL_ERROR "tests/CMakeLists.txt lists '${dir}', which has no CMakeLists.txt")
+  endif()
+  if(DTR_ONLY AND NOT dir STREQUAL "support" AND NOT dir IN_LIST DTR_ONLY)
     continue()
   endif()
-  if(NOT dir STREQUAL "support" AND NOT dir STREQUAL "fuzz" AND IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir}
-     AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()

@@ -1,5 +1,5 @@
 # bench_e2e: the sensor-to-drive path with the real executables (prints figures; not a ctest
-# test). Added by components/launch/CMakeLists.txt when DTR_BUILD_BENCHMARKS is ON. See
+# test). Added by the top-level CMakeLists.txt when DTR_BUILD_BENCHMARKS is ON. See
 # docs/performance.md.
 add_executable(bench_e2e e2e_bench.cpp)
 _dtr_common_flags(bench_e2e)

@@ -8,15 +8,9 @@ dtr_add_library(launch_core
   PUBLIC_DEPS dtr::common)
 
 find_package(SQLite3 REQUIRED)
-set(_lesson_src src/lesson_stub.cpp)
-set(_lesson_deps)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/lesson.cpp)
-  set(_lesson_src src/lesson.cpp src/lesson_observer.cpp src/faults.cpp src/pki.cpp src/netns_boards.cpp)
-  set(_lesson_deps dtr_mcap SQLite::SQLite3 nlohmann_json::nlohmann_json)
-endif()
 dtr_add_executable(launch
-  SOURCES src/main.cpp ${_lesson_src}
-  DEPS dtr::launch_core dtr::common CLI11::CLI11 ${_lesson_deps})
+  SOURCES src/main.cpp src/lesson.cpp src/lesson_observer.cpp src/faults.cpp src/pki.cpp src/netns_boards.cpp
+  DEPS dtr::launch_core dtr::common dtr::mcap CLI11::CLI11 SQLite::SQLite3 nlohmann_json::nlohmann_json)
 # dtr/tools/sample_header.hpp (header only): the SampleHeader of a recorded CDR payload.
 target_include_directories(dtr-launch PRIVATE ${PROJECT_SOURCE_DIR}/components/monitor/include)
 target_compile_definitions(dtr-launch PRIVATE DTR_LAUNCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -50,7 +44,3 @@ if(DTR_BUILD_BENCHMARKS)
   set_target_properties(bench_wrench_hop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endif()
 
-# The end-to-end benchmark of the sensor-to-drive path with the real executables (issue 20).
-if(DTR_BUILD_BENCHMARKS)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/bench/e2e ${CMAKE_BINARY_DIR}/bench/e2e)
-endif()

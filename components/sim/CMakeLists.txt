@@ -11,7 +11,5 @@ set_source_files_properties(src/coupled_dynamics.cpp src/world.cpp src/partner.c
                             PROPERTIES COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")
 
 # The executable needs the emulated devices and, for the experiment runner, the admittance
-# and coach cores. Those live in folders processed after this one (components/sim_* sort
-# after components/sim), so the executable is defined once every folder has been read.
-cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL
-  include ${PROJECT_SOURCE_DIR}/components/sim/executable.cmake)
+# and coach cores: components/CMakeLists.txt lists this folder after theirs.
+include(${CMAKE_CURRENT_SOURCE_DIR}/executable.cmake)

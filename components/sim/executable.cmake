@@ -1,7 +1,8 @@
-# Deferred to the end of the top-level CMakeLists (see CMakeLists.txt), when the targets of
-# every folder exist: the device libraries (components/sim_ft, sim_drives, sim_lrf) and the
-# cores of the experiment runner (components/admittance, components/coach). What is missing
-# is left out with a message, and dtr-sim says so clearly when asked for it.
+# dtr-sim and its device wiring, included by components/sim/CMakeLists.txt once the device
+# libraries (components/sim_ft, sim_drives, sim_lrf) and the cores of the experiment runner
+# (components/admittance, coach, figure_db, ft_sensor, launch) are defined (the order of
+# components/CMakeLists.txt). What a DTR_ONLY build leaves out is left out with a message, and
+# dtr-sim says so clearly when asked for it.
 set(_sim ${PROJECT_SOURCE_DIR}/components/sim)
 
 set(_sim_dev_deps dtr::sim_core dtr::common)

@@ -226,7 +226,8 @@ TEST(SecurityPermissions, EachComponentMayWriteEveryTopicItsCodeWrites) {
   }
   // The scan found the writers (it would pass vacuously otherwise): at least the coach's.
   EXPECT_EQ(written_topics("coach", table),
-            (std::set<std::string>{topics::kGains.name, topics::kFeedback.name, topics::kHealth.name}));
+            (std::set<std::string>{topics::kGains.name, topics::kFeedback.name, topics::kCoachInputs.name,
+                                  topics::kHealth.name}));
   EXPECT_GE(writers, 20u);
   // The identities are the executables' participant names reduced by security_identity().
   EXPECT_EQ(security_identity("dtr-coach"), "coach");

@@ -7,5 +7,33 @@ dtr_add_test(sim_core
   LABELS sim unit
   TIMEOUT 120)
 
-cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL
-  include ${PROJECT_SOURCE_DIR}/tests/sim/deferred.cmake)
+# The device wiring of dtr-sim and the process tests (every component is defined before
+# tests/ is read).
+set(_st ${PROJECT_SOURCE_DIR}/tests/sim)
+if(TARGET dtr::sim_devices)
+  set(_wiring_deps dtr::sim_devices dtr::sim_core)
+  if(TARGET dtr::canopen)
+    list(APPEND _wiring_deps dtr::canopen)
+    dtr_add_test(sim_device_wiring SOURCES ${_st}/device_wiring_test.cpp
+      DEPS ${_wiring_deps} LABELS sim TIMEOUT 120)
+  endif()
+endif()
+
+# The whole system over DDS for one short lesson (~1 min). It needs every executable; a
+# missing one makes it skip with a message naming it.
+dtr_add_test(sim_e2e SOURCES ${_st}/e2e_lesson_test.cpp DEPS dtr::common LABELS e2e TIMEOUT 180)
+# Real-time processes with 5-50 ms deadlines: nothing else runs beside it.
+set_tests_properties(sim_e2e PROPERTIES RUN_SERIAL TRUE)
+foreach(_exe IN ITEMS dtr-launch dtr-sim dtr-ft-sensor dtr-joint-servo dtr-leg-tracker dtr-admittance
+                      dtr-coach dtr-face dtr-record)
+  if(TARGET ${_exe})
+    add_dependencies(test_sim_e2e ${_exe})
+  endif()
+endforeach()
+
+# The study runner: one thread and several give the same results (runs dtr-sim).
+dtr_add_test(sim_experiment_threads SOURCES ${_st}/experiment_threads_test.cpp DEPS dtr::common
+  LABELS sim TIMEOUT 300)
+if(TARGET dtr-sim)
+  add_dependencies(test_sim_experiment_threads dtr-sim)
+endif()

@@ -1,6 +1,6 @@
 # --version on every executable (dtr_add_executable registers them): exit 0 and
-# "dtr-NAME <project version>" on stdout. Deferred to the end of the configuration: some
-# executables are defined late (components/sim/executable.cmake).
+# "dtr-NAME <project version>" on stdout. tests/CMakeLists.txt reads this folder after every
+# component, so the list of executables is complete.
 function(dtr_version_tests)
   set(script ${PROJECT_SOURCE_DIR}/tests/version/check_version.sh)
   get_property(_dtr_executables GLOBAL PROPERTY DTR_EXECUTABLES)
@@ -14,4 +14,4 @@ function(dtr_version_tests)
     set_tests_properties(version_dtr-launch_lesson PROPERTIES TIMEOUT 30 LABELS version)
   endif()
 endfunction()
-cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL dtr_version_tests)
+dtr_version_tests()
