@@ -165,6 +165,12 @@ bool AdmittanceCore::check_inputs(const CoreInputs& in, msg::StopReason& reason,
     return say(msg::STOP_INVALID_INPUT, "dtr/ft/wrench: torque[%d] is not finite", i);
   }
   if (w.fault) {
+    // Status 0: the sensor reported healthy and the F/T reader itself flagged the sample (its
+    // stream timeout, an implausible record); its own StopRequest names the cause.
+    if (w.status == 0) {
+      return say(msg::STOP_INVALID_INPUT,
+                 "dtr/ft/wrench: flagged faulty by dtr-ft-sensor (sensor status healthy: see its stop request)");
+    }
     return say(msg::STOP_INVALID_INPUT,
                "dtr/ft/wrench: flagged faulty by the sensor (status 0x%08" PRIx32 ")", w.status);
   }
