@@ -95,8 +95,18 @@ TEST(FaceWindow, FullScreenWindowShowsTheHeadlessFrame) {
               // Sanitizer builds: Qt and D-Bus keep allocations until exit (not ours).
               "LSAN_OPTIONS=print_suppressions=0:suppressions=" + std::string(DTR_SOURCE_DIR) +
                   "/tests/face/data/lsan.supp"});
+  // The headless frame of the same inputs, rendered first: the node's first snapshots can
+  // precede the coach's sample, so the wait is for the frame of these inputs.
+  const std::string expected_png = dir + "/expected.png";
+  std::string out;
+  ASSERT_EQ(run_program({binary(), "render", "--config", test_config(), "--cps", "40", "--zone",
+                         "green", "--out", expected_png},
+                        out, {"-DISPLAY"}),
+            0)
+      << out;
+  const cv::Mat expected = cv::imread(expected_png, cv::IMREAD_COLOR);
   const cv::Mat snap = wait_for_frame(snapshot, [&](const cv::Mat& f) {
-    return rgb_at(f, l.left_eye) == cfg.colours.of(Band::blue);
+    return f.size() == expected.size() && cv::norm(f, expected, cv::NORM_INF) == 0.0;
   }, 20s);
   ASSERT_FALSE(snap.empty()) << read_file(log);
   ASSERT_EQ(rgb_at(snap, l.left_eye), cfg.colours.of(Band::blue)) << read_file(log);
@@ -107,21 +117,12 @@ TEST(FaceWindow, FullScreenWindowShowsTheHeadlessFrame) {
   const auto until = std::chrono::steady_clock::now() + 15s;
   while (std::chrono::steady_clock::now() < until) {
     screen = capture_screen(display, 800, 480);
-    if (!screen.empty() && distance(rgb_at(screen, l.left_eye), cfg.colours.of(Band::blue)) <= 8) break;
+    if (!screen.empty() && screen.size() == expected.size() && compare(screen, expected).differing < 0.01) break;
     std::this_thread::sleep_for(100ms);
   }
   ASSERT_FALSE(screen.empty()) << "XGetImage failed";
   cv::imwrite(dir + "/screen.png", screen);
 
-  // The headless frame of the same inputs.
-  const std::string expected_png = dir + "/expected.png";
-  std::string out;
-  ASSERT_EQ(run_program({binary(), "render", "--config", test_config(), "--cps", "40", "--zone",
-                         "green", "--out", expected_png},
-                        out, {"-DISPLAY"}),
-            0)
-      << out;
-  const cv::Mat expected = cv::imread(expected_png, cv::IMREAD_COLOR);
   ASSERT_EQ(expected.size(), screen.size());
 
   // The node's snapshot is exactly the headless render of the same inputs.
