@@ -343,40 +343,6 @@ void apply_robot_policies(Deployment& d, const fs::path& robot_file, std::string
   }
 }
 
-// READCALINFO is on 49151 in config/ft_sensor.yaml; with --port-offset the reader gets a
-// copy with its own port (and the simulator listens there), so another lesson on this
-// machine does not collide with this one.
-void use_own_calibration_port(Deployment& d, const LessonPaths& paths, int port) {
-  std::ifstream in(paths.config / "ft_sensor.yaml");
-  if (!in) throw ConfigError((paths.config / "ft_sensor.yaml").string() + ": cannot read");
-  const fs::path derived = paths.out / "config" / "ft_sensor.yaml";
-  fs::create_directories(derived.parent_path());
-  std::ofstream out(derived);
-  out << "# config/ft_sensor.yaml with calibration.tcp_port " << port << " (dtr-launch faults --port-offset)\n";
-  std::string line;
-  bool in_cal = false, done = false;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line[0] != ' ' && line[0] != '#') in_cal = line.rfind("calibration:", 0) == 0;
-    const auto k = line.find("tcp_port:");
-    if (in_cal && k != std::string::npos && line.find_first_not_of(' ') == k) {
-      const auto hash = line.find('#');
-      line = line.substr(0, k) + "tcp_port: " + std::to_string(port) +
-             (hash == std::string::npos ? "" : "  " + line.substr(hash));
-      done = true;
-    }
-    out << line << "\n";
-  }
-  if (!done) throw ConfigError((paths.config / "ft_sensor.yaml").string() + ": no calibration.tcp_port line");
-  for (auto& p : d.processes) {
-    for (std::size_t i = 0; i + 1 < p.args.size(); ++i) {
-      if (p.name == "ft-sensor" && p.args[i] == "--config") p.args[i + 1] = derived.string();
-      if (p.name == "sim" && p.args[i] == "--ft-port") {
-        const auto colon = p.args[i + 1].find(':');
-        p.args[i + 1] = p.args[i + 1].substr(0, colon) + ":" + std::to_string(port);
-      }
-    }
-  }
-}
 
 Row run_fault(const FaultSpec& f, const FaultsOptions& fo, const Budgets& budgets, const fs::path& top,
               std::ofstream& matrix_log) {

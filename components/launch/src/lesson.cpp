@@ -48,6 +48,7 @@ int lesson(const LessonOptions& o) {
   if (o.boards == "netns") boards = make_netns_boards(o.deploy, o.cut_links, o.domain, root, paths.bin, out, vars);
   else if (!o.cut_links.empty()) throw ConfigError("--cut-link needs --boards netns");
   Deployment d = boards ? boards->deployment() : Deployment::load_file(deploy.string(), vars);
+  if (o.port_offset != 0 && !boards) use_own_calibration_port(d, paths, 49151 + o.port_offset);
   if (o.foxglove && !boards && !d.processes.empty()) {
     // The live view: one more process like the recorder (a DDS participant at the
     // recorder's priority; its death does not end the lesson).
