@@ -271,6 +271,18 @@ void CoachStore::exec(const char* sql) const {
 }
 
 namespace {
+// Steps `s` and resets it; the first failure sets `status` naming `what` and SQLite's reason.
+bool step_checked(const Stmt& s, int want, const char* what, sqlite3* db, const std::string& path,
+                  StoreStatus& status) noexcept {
+  const int rc = s.step();
+  s.reset();
+  if (rc != want && status.ok) {
+    status.ok = false;
+    status.error = path + ": " + what + ": " + errmsg(db);
+  }
+  return status.ok;
+}
+
 // First column of the first row as text ("" when no row); throws with the reason.
 std::string query_text(sqlite3* db, const std::string& path, const char* sql) {
   sqlite3_stmt* s = nullptr;
@@ -555,28 +567,29 @@ std::int64_t CoachStore::begin_session(std::int64_t student_id, std::int64_t t_n
   return sqlite3_last_insert_rowid(db_);
 }
 
-StoreStatus CoachStore::record_practice(std::int64_t student_id, std::int64_t session_id,
-                                        const PracticeResult& r, const StudentState& after,
-                                        const SessionStats& session,
-                                        const FigureEndId* end) noexcept {
+StoreStatus CoachStore::begin_figure_transaction(const char* what, const FigureEndId* end) noexcept {
   StoreStatus status{};
-  auto check = [&](const Stmt& s, int want, const char* what) {
-    const int rc = s.step();
-    s.reset();
-    if (rc != want && status.ok) {
-      status.ok = false;
-      status.error = path_ + ": " + what + ": " + errmsg(db_);
-    }
-    return status.ok;
-  };
-  if (!check(st_->sync_full, SQLITE_DONE, "setting synchronous=FULL")) return status;
-  if (!check(st_->begin, SQLITE_DONE, "beginning the practice transaction")) return status;
+  if (!step_checked(st_->sync_full, SQLITE_DONE, "setting synchronous=FULL", db_, path_, status)) return status;
+  if (!step_checked(st_->begin, SQLITE_DONE, what, db_, path_, status)) return status;
   if (end && figure_end_known(end->source.c_str(), end->stamp_ns)) {
     st_->rollback.step();
     st_->rollback.reset();
     return {false, path_ + ": figure end " + end->source + "@" + std::to_string(end->stamp_ns) +
                        " is stored already (as a practice or a loss); not stored again"};
   }
+  return status;
+}
+
+StoreStatus CoachStore::record_practice(std::int64_t student_id, std::int64_t session_id,
+                                        const PracticeResult& r, const StudentState& after,
+                                        const SessionStats& session,
+                                        const FigureEndId* end) noexcept {
+  StoreStatus status{};
+  auto check = [&](const Stmt& s, int want, const char* what) {
+    return step_checked(s, want, what, db_, path_, status);
+  };
+  status = begin_figure_transaction("beginning the practice transaction", end);
+  if (!status.ok) return status;
 
   const Stmt& p = st_->insert_practice;
   int i = 1;
@@ -678,22 +691,10 @@ StoreStatus CoachStore::set_sync(bool full) noexcept {
 StoreStatus CoachStore::record_loss(const FigureLoss& l, std::int64_t now_ns) noexcept {
   StoreStatus status{};
   auto check = [&](const Stmt& s, int want, const char* what) {
-    const int rc = s.step();
-    s.reset();
-    if (rc != want && status.ok) {
-      status.ok = false;
-      status.error = path_ + ": " + what + ": " + errmsg(db_);
-    }
-    return status.ok;
+    return step_checked(s, want, what, db_, path_, status);
   };
-  if (!check(st_->sync_full, SQLITE_DONE, "setting synchronous=FULL")) return status;
-  if (!check(st_->begin, SQLITE_DONE, "beginning the loss transaction")) return status;
-  if (figure_end_known(l.id.source.c_str(), l.id.stamp_ns)) {
-    st_->rollback.step();
-    st_->rollback.reset();
-    return {false, path_ + ": figure end " + l.id.source + "@" + std::to_string(l.id.stamp_ns) +
-                       " is stored already (as a practice or a loss); not stored again"};
-  }
+  status = begin_figure_transaction("beginning the loss transaction", &l.id);
+  if (!status.ok) return status;
   const Stmt& s = st_->insert_loss;
   s.bind(1, l.student_id);
   s.bind(2, l.session_id);

@@ -149,6 +149,9 @@ class CoachStore {
   void migrate(int from);
   StudentRecord load_student(std::int64_t id) const;
   StoreStatus set_sync(bool full) noexcept;
+  // synchronous=FULL, BEGIN, and the exactly-once check of the figure end `end` if given
+  // (rolled back when it is stored already); `what` names the BEGIN step in the error.
+  StoreStatus begin_figure_transaction(const char* what, const FigureEndId* end) noexcept;
   [[noreturn]] void fail(const std::string& what) const;
 
   std::string path_;
