@@ -3,7 +3,8 @@
 if(TARGET bench_mcap_writer)
   return()
 endif()
-set(DTR_BENCH_INCLUDES ${PROJECT_SOURCE_DIR}/tests/common ${PROJECT_SOURCE_DIR}/tests/record)
+set(DTR_BENCH_INCLUDES ${PROJECT_SOURCE_DIR}/tests/common ${PROJECT_SOURCE_DIR}/tests/record
+  ${PROJECT_SOURCE_DIR}/tests/support/include)
 
 add_executable(bench_mcap_writer bench_mcap_writer.cpp)
 _dtr_common_flags(bench_mcap_writer)

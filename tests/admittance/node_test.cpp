@@ -26,6 +26,7 @@
 #include "dtr/common/dds.hpp"
 #include "dtr/common/robot_model.hpp"
 #include "dtr/common/topics.hpp"
+#include "dtr/testing/test_domain.hpp"
 
 extern char** environ;
 
@@ -94,7 +95,7 @@ bool wait_until(Pred p, std::chrono::milliseconds timeout) {
 }
 
 TEST(AdmittanceNode, RunsOverDdsAndStopsSafely) {
-  const int domain = 100 + static_cast<int>(getpid() % 100);
+  const int domain = dtr::testing::test_domain();
   const std::string qos = std::string(DTR_CONFIG_DIR) + "/qos/loopback.xml";
   const std::string lesson = ::testing::TempDir() + "/adm_node_lesson.yaml";
   std::ofstream(lesson) << "tempo_bars_per_min: 30\ncount_in_bars: 0\nrepeat: 5\n"

@@ -35,6 +35,7 @@
 #include "dtr/coach/coach_store.hpp"
 #include "dtr/common/dds.hpp"
 #include "dtr/common/topics.hpp"
+#include "dtr/testing/test_domain.hpp"
 
 extern char** environ;
 
@@ -183,7 +184,7 @@ TEST(CoachKill, NoPracticeLostWhenKilledAfterFigureEnds) {
   const std::string dir = tmpl, db = dir + "/coach.sqlite", log = dir + "/coach.log";
   const std::string qos = std::string(DTR_CONFIG_DIR) + "/qos/loopback.xml";
   const std::string config = std::string(DTR_CONFIG_DIR) + "/coach.yaml";
-  const int domain = 170 + static_cast<int>(getpid() % 25);
+  const int domain = dtr::testing::test_domain();
   CoachProcess coach({std::string(DTR_BIN_DIR) + "/dtr-coach", "run", "--student", "kim", "--db", db,
                       "--domain", std::to_string(domain), "--qos", qos, "--config", config},
                      log);

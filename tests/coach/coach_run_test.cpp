@@ -17,6 +17,7 @@
 #include "dtr/coach/coach_store.hpp"
 #include "dtr/common/dds.hpp"
 #include "dtr/common/topics.hpp"
+#include "dtr/testing/test_domain.hpp"
 
 extern char** environ;
 
@@ -25,7 +26,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-int test_domain() { return 200 + static_cast<int>(getpid() % 30); }
+int test_domain() { return dtr::testing::test_domain(); }
 
 template <typename T>
 bool take_within(Reader<T>& r, T& out, std::chrono::milliseconds timeout) {

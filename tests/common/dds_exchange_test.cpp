@@ -16,6 +16,7 @@
 #include <string>
 
 #include "dds_exchange.hpp"
+#include "dtr/testing/test_domain.hpp"
 
 extern char** environ;
 
@@ -27,11 +28,8 @@ namespace fdds = eprosima::fastdds::dds;
 
 constexpr std::uint32_t kCount = 1000;
 
-// DTR_TEST_DOMAIN=D (a shared machine): D and D + 1.
-int test_domain() {
-  if (const char* d = std::getenv("DTR_TEST_DOMAIN")) return std::atoi(d);
-  return 100 + static_cast<int>(getpid() % 100);
-}
+// A reserved domain per salt (dtr/testing/test_domain.hpp); DTR_TEST_DOMAIN=D: D + salt.
+int test_domain(int salt = 0) { return dtr::testing::test_domain(salt); }
 std::string qos_file() { return std::string(DTR_CONFIG_DIR) + "/qos/loopback.xml"; }
 
 struct Child {
@@ -144,7 +142,7 @@ TEST(DdsQos, EveryTopicHasItsIntendedQos) {
       {"dtr/coach/inputs", fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1000, 0},
   };
   DdsOptions o;
-  o.domain = test_domain() + 1;
+  o.domain = test_domain(1);
   o.qos_file = qos_file();
   Participant p(o);
   for (const auto& e : expected) {
@@ -170,7 +168,7 @@ TEST(DdsQos, EveryTopicHasItsIntendedQos) {
 
 TEST(DdsErrors, MissingProfileAndMissingFileAreNamed) {
   DdsOptions o;
-  o.domain = test_domain() + 2;
+  o.domain = test_domain(2);
   o.qos_file = "/nonexistent/qos.xml";
   try {
     Participant p(o);
@@ -199,7 +197,7 @@ TEST(DdsErrors, MissingProfileAndMissingFileAreNamed) {
 
 TEST(DdsValidation, InvalidSamplesAreNotWritten) {
   DdsOptions o;
-  o.domain = test_domain() + 3;
+  o.domain = test_domain(3);
   o.qos_file = qos_file();
   Participant p(o);
   auto w = p.make_writer<msg::CoachFeedback>(topics::kFeedback);

@@ -14,12 +14,12 @@
 #include "dtr/common/dds.hpp"
 #include "dtr/common/health_reporter.hpp"
 #include "dds_samples.hpp"
+#include "dtr/testing/test_domain.hpp"
 
 namespace dtr {
 namespace {
 
-// Domains 71-74 (a helper's range), so parallel runs of other DDS tests do not meet it.
-int test_domain() { return 71 + static_cast<int>(getpid() % 4); }
+int test_domain() { return dtr::testing::test_domain(); }
 
 double counter(const msg::Health& h, const std::string& name) {
   for (const auto& c : h.counters())

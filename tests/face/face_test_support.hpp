@@ -20,6 +20,7 @@
 #include <opencv2/core.hpp>
 
 #include "dtr/face/face_config.hpp"
+#include "dtr/testing/test_domain.hpp"
 
 namespace dtr::face::testing {
 
@@ -155,7 +156,7 @@ inline int distance(const Rgb& a, const Rgb& b) {
   return std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b)});
 }
 
-inline int test_domain(int base) { return base + static_cast<int>(::getpid() % 50); }
+inline int test_domain(int salt) { return dtr::testing::test_domain(salt); }
 
 inline std::string binary() { return std::string(DTR_BIN_DIR) + "/dtr-face"; }
 inline std::string test_config() { return std::string(DTR_SOURCE_DIR) + "/tests/face/data/face_test.yaml"; }

@@ -31,6 +31,7 @@
 #include "dtr/ft_sensor/gravity_compensator.hpp"
 #include "dtr/ft_sensor/wrench_transform.hpp"
 #include "dtr/sim_ft/sim_ft_server.hpp"
+#include "dtr/testing/test_domain.hpp"
 
 extern char** environ;
 
@@ -41,7 +42,7 @@ using ::testing::HasSubstr;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-int test_domain() { return 100 + static_cast<int>(getpid() % 100); }
+int test_domain() { return dtr::testing::test_domain(); }
 std::string qos_file() { return std::string(DTR_CONFIG_DIR) + "/qos/loopback.xml"; }
 std::string binary() { return std::string(DTR_BIN_DIR) + "/dtr-ft-sensor"; }
 

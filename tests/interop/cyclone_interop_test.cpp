@@ -15,6 +15,7 @@
 #include <string>
 
 #include "dtr/common/dds.hpp"
+#include "dtr/testing/test_domain.hpp"
 
 extern char** environ;
 
@@ -24,7 +25,7 @@ namespace {
 using ::testing::HasSubstr;
 
 TEST(CycloneInterop, CycloneReaderReadsFastDdsWrenchAndFeedback) {
-  const int domain = 150 + static_cast<int>(getpid() % 50);
+  const int domain = dtr::testing::test_domain();
   DdsOptions o;
   o.domain = domain;
   o.qos_file = std::string(DTR_CONFIG_DIR) + "/qos/loopback.xml";

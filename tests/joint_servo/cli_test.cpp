@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "process.hpp"
+#include "dtr/testing/test_domain.hpp"
 
 namespace dtr::joint_servo {
 namespace {
@@ -23,7 +24,7 @@ const std::string kQos = std::string(DTR_CONFIG_DIR) + "/qos/loopback.xml";
 std::string port_bus(int offset) {
   return "udp://239.74.163.2:" + std::to_string(20000 + (getpid() * 7 + offset) % 20000);
 }
-std::string domain() { return std::to_string(100 + getpid() % 100); }
+std::string domain() { return std::to_string(dtr::testing::test_domain()); }
 std::string log(const char* name) { return "/tmp/dtr_js_cli_" + std::to_string(getpid()) + "_" + name; }
 
 int count_lines(const std::string& s) {

@@ -25,6 +25,7 @@
 #include "dtr/common/dds.hpp"
 #include "dtr/common/topics.hpp"
 #include "process.hpp"
+#include "dtr/testing/test_domain.hpp"
 
 namespace dtr::joint_servo {
 namespace {
@@ -180,7 +181,7 @@ bool all_states(const msg::JointState& s, msg::DriveState d) {
 }
 
 TEST(JointServoEndToEnd, CommandsStatesFaultStopResetAndStale) {
-  const int domain = 100 + getpid() % 100;
+  const int domain = dtr::testing::test_domain(1);
   const std::string bus = "udp://239.74.163.2:" + std::to_string(20000 + (getpid() * 13) % 20000);
   const std::string tag = "/tmp/dtr_js_e2e_" + std::to_string(getpid());
   // Timeouts that tolerate a loaded CI machine (a process descheduled for tens of ms must
@@ -354,7 +355,7 @@ class CanProbe {
 };
 
 TEST(JointServoEndToEnd, AServoKilledInMotionLeavesEveryDriveQuickStoppedByItself) {
-  const int domain = 100 + (getpid() + 37) % 100;
+  const int domain = dtr::testing::test_domain(2);
   const std::string bus = "udp://239.74.163.2:" + std::to_string(20000 + (getpid() * 13 + 7) % 20000);
   const std::string tag = "/tmp/dtr_js_e2e_kill_" + std::to_string(getpid());
   // Loose timeouts for a loaded machine (as above); the drives' consumer of the master

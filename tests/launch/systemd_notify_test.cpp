@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <string>
 #include <vector>
+#include "dtr/testing/test_domain.hpp"
 
 namespace {
 
@@ -37,7 +38,7 @@ TEST(SystemdNotify, ReadyWatchdogFromTheLoopAndStopping) {
     ::setenv("WATCHDOG_USEC", "400000", 1);  // WatchdogSec=0.4s: a kick at least every 100 ms
     ::setenv("WATCHDOG_PID", std::to_string(::getpid()).c_str(), 1);
     ::unsetenv("DISPLAY");
-    const std::string domain = std::to_string(100 + ::getpid() % 100);
+    const std::string domain = std::to_string(dtr::testing::test_domain());
     std::vector<std::string> a = {exe, "--headless", "--duration", "2.5", "--domain", domain,
                                   "--snapshot", path + ".png", "run"};
     std::vector<char*> argv;

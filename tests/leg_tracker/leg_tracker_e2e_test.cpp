@@ -25,6 +25,7 @@
 
 #include "dtr/common/dds.hpp"
 #include "dtr/sim_lrf/sim_lrf_config.hpp"
+#include "dtr/testing/test_domain.hpp"
 
 extern char** environ;
 
@@ -164,7 +165,7 @@ TEST(LegTrackerEndToEnd, TwoEmulatedLasersTheTrackerAndADdsReader) {
   GTEST_SKIP() << "the end-to-end laser test does not run in a sanitizer build (40 Hz scans); "
                   "it runs in the default preset";
 #endif
-  const int domain = 150 + static_cast<int>(getpid() % 80);
+  const int domain = dtr::testing::test_domain();
   const std::string qos = std::string(DTR_CONFIG_DIR) + "/qos/loopback.xml";
   const std::uint16_t pl = free_port(), pr = free_port();
   Process sim_left, sim_right, tracker;

@@ -16,17 +16,13 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include "dtr/testing/test_domain.hpp"
 
 extern char** environ;
 
 namespace dtr::testing {
 
-// A DDS domain of our own: tests of several binaries run in parallel. DTR_TEST_DOMAIN=D
-// (a shared machine): D .. D + 3 instead.
-inline int test_domain(int salt = 0) {
-  if (const char* d = std::getenv("DTR_TEST_DOMAIN")) return std::atoi(d) + salt % 4;
-  return 20 + static_cast<int>((getpid() * 7 + salt) % 200);
-}
+// test_domain(salt): a DDS domain of our own (dtr/testing/test_domain.hpp).
 
 inline std::string loopback_qos() { return std::string(DTR_CONFIG_DIR) + "/qos/loopback.xml"; }
 inline std::string bin(const std::string& name) { return std::string(DTR_BIN_DIR) + "/" + name; }

@@ -37,6 +37,7 @@
 #include "dtr/common/topics.hpp"
 #include "dtr/tools/tool_participant.hpp"
 #include "process.hpp"
+#include "dtr/testing/test_domain.hpp"
 
 namespace dtr {
 namespace {
@@ -50,7 +51,7 @@ using joint_servo::testing::Process;
 const std::string kBin = DTR_BIN_DIR;
 const std::string kTag = "/tmp/dtr_security_" + std::to_string(getpid());
 
-int domain(int k) { return 100 + static_cast<int>((getpid() * 7 + k) % 130); }
+int domain(int k) { return dtr::testing::test_domain(k); }
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path);

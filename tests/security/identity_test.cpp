@@ -28,6 +28,7 @@
 
 #include "dtr/common/security.hpp"
 #include "dtr/common/topics.hpp"
+#include "dtr/testing/test_domain.hpp"
 
 namespace dtr {
 namespace {
@@ -106,7 +107,7 @@ TEST(SecurityIdentity, EveryExecutableRefusesToStartWithoutItsOwnIdentity) {
       {"dtr-monitor", {"monitor", "list"}},
       {"dtr-monitor", {"operator", "stop"}},
   };
-  const int dom = 200 + static_cast<int>(getpid() % 30);
+  const int dom = dtr::testing::test_domain();
   for (const auto& [exe, l] : cases) {
     const std::string log = kTag + "/" + exe + "_" + l.identity + ".log";
     const std::string cmd = "cd " + kTag + " && timeout 30 " + kBin + "/" + exe + " " + l.args +
@@ -129,7 +130,7 @@ TEST(SecurityIdentity, TheLessonsObserverUsesTheLessonsSecurityFolder) {
   Pki& p = pki();
   ASSERT_TRUE(p.ok);
   const std::string log = kTag + "/launch.log";
-  const int dom = 200 + static_cast<int>(getpid() % 30);
+  const int dom = dtr::testing::test_domain();
   const int rc = sh("timeout 60 " + kBin + "/dtr-launch lesson --figures 1 --no-report --no-realtime"
                     " --out " + kTag + "/lesson --students-dir " + kTag + "/students --domain " +
                     std::to_string(dom) + " --port-offset " + std::to_string(300 + getpid() % 200) +

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "dtr/common/config.hpp"
+#include "dtr/testing/test_domain.hpp"
 
 namespace fs = std::filesystem;
 
@@ -109,7 +110,7 @@ void EndToEnd::SetUpTestSuite() {
   }
   const fs::path out = fs::temp_directory_path() / ("dtr_e2e_" + std::to_string(::getpid()));
   fs::remove_all(out);
-  const int domain = 150 + ::getpid() % 80;
+  const int domain = dtr::testing::test_domain();
   const int offset = 200 + ::getpid() % 400;
 
   out_ = out;
