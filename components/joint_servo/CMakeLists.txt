@@ -6,9 +6,12 @@ foreach(dep canopen sim_drives)
     add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../${dep} ${CMAKE_BINARY_DIR}/components/${dep})
   endif()
 endforeach()
-# Core (deterministic, step-driven, allocation-free per cycle): config, boot plan, master.
+# Core (deterministic, step-driven, allocation-free per cycle): config, boot plan, the boot of
+# one drive (BootSequencer), one CiA 402 drive (Cia402Axis), the watchdogs (Supervisor) and the
+# master composing them.
 dtr_add_library(joint_servo_core
-  SOURCES src/joint_servo_config.cpp src/boot_plan.cpp src/servo_master.cpp src/bus_plan.cpp
+  SOURCES src/joint_servo_config.cpp src/boot_plan.cpp src/boot_sequencer.cpp src/cia402_axis.cpp
+          src/supervisor.cpp src/servo_master.cpp src/bus_plan.cpp
   PUBLIC_DEPS dtr::canopen dtr::common)
 
 # The executable: DDS + transports around the core.

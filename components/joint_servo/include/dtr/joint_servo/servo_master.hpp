@@ -1,6 +1,11 @@
 #pragma once
 // The CANopen CiA 402 master of the seven drives: the servo's functional core.
 //
+// It composes one BootSequencer (boot of one drive) and one Cia402Axis (state machine and
+// motor of one drive) per axis with the Supervisor (the watchdogs), and holds what concerns
+// the seven together: the phase (boot, idle, enabling, enabled, stopped, shutdown), the stop
+// latch and its reset rules, the command stream, the buses and the cycle's frames.
+//
 // Deterministic and step-driven: it never reads a clock, a socket or DDS. The shell feeds it
 // the frames of each bus (on_frame), the joint commands and stop requests it takes from DDS,
 // and calls step() once per cycle; after every call it drains tx(bus) into the transports
@@ -35,49 +40,16 @@
 #include "dtr/canopen/cia402.hpp"
 #include "dtr/canopen/frame_queue.hpp"
 #include "dtr/canopen/nmt.hpp"
-#include "dtr/canopen/sdo_client.hpp"
 #include "dtr/common/identity.hpp"
 #include "dtr/common/stop_latch.hpp"
-#include "dtr/joint_servo/boot_plan.hpp"
+#include "dtr/joint_servo/boot_sequencer.hpp"
+#include "dtr/joint_servo/cia402_axis.hpp"
 #include "dtr/joint_servo/fixed_queue.hpp"
 #include "dtr/joint_servo/joint_servo_config.hpp"
+#include "dtr/joint_servo/servo_sink.hpp"
+#include "dtr/joint_servo/supervisor.hpp"
 
 namespace dtr::joint_servo {
-
-struct StopEvent {
-  msg::StopCommand command = msg::STOP_CMD_STOP;  // STOP, or CLEAR_OWN on re-enable
-  msg::StopReason reason = msg::STOP_NONE;
-  char detail[128] = "";
-};
-
-struct ServoEvent {
-  enum class Level : std::uint8_t { kDebug, kInfo, kWarn, kError };
-  Level level = Level::kInfo;
-  char text[320] = "";
-};
-
-struct ServoCounters {
-  std::uint64_t cycles = 0;
-  std::uint64_t commands = 0;
-  std::uint64_t invalid_commands = 0;
-  std::uint64_t clamped_targets = 0;
-  std::uint64_t tpdo_missed = 0;       // axis-cycles without a complete TPDO set
-  std::uint64_t emcy = 0;
-  std::uint64_t stops = 0;
-  std::uint64_t heartbeats_lost = 0;
-  std::uint64_t bus_errors = 0;        // error frames and transport errors
-  std::uint64_t error_passive = 0;
-  std::uint64_t resets = 0;            // accepted resets (the operator's, after a stop)
-  std::uint64_t resets_refused = 0;    // resets from another source than the operator
-  std::uint64_t reboots = 0;           // drives configured again at run time
-  std::uint64_t tx_overflow = 0;       // frames dropped by a full tx queue
-  std::uint64_t implausible_tpdos = 0; // TPDOs dropped for impossible contents (on_tpdo)
-  std::uint64_t stale_feedback = 0;    // stops for feedback frozen while moving (check_feedback)
-  std::uint64_t master_heartbeats = 0; // heartbeats the master produced (per bus: each counts once)
-};
-
-// An actual velocity above this many times the axis's max_velocity is no measurement.
-inline constexpr double kImplausibleVelocityFactor = 10.0;
 
 enum class BootStatus : std::uint8_t { kBooting, kReady, kFailed };
 
@@ -120,79 +92,48 @@ class ServoMaster {
   // All drives in operation enabled and following the commands.
   bool following() const noexcept { return phase_ == Phase::kEnabled && !stopped_; }
   bool sync_active() const noexcept { return sync_enabled_; }
-  canopen::Cia402State axis_state(std::size_t axis) const noexcept { return axes_[axis].state; }
+  canopen::Cia402State axis_state(std::size_t axis) const noexcept { return axes_[axis].drive.state(); }
   bool axis_online(std::size_t axis) const noexcept;
-  const ServoCounters& counters() const noexcept { return counters_; }
+  const ServoCounters& counters() const noexcept { return sink_.counters(); }
   const JointServoConfig& config() const noexcept { return config_; }
   // Frames the core queued per cycle on `bus` in the last step (SYNC, RPDOs, heartbeat).
   std::size_t frames_last_cycle(int bus) const noexcept { return frames_last_cycle_[static_cast<std::size_t>(bus)]; }
 
  private:
   enum class Phase : std::uint8_t { kBoot, kIdle, kEnabling, kEnabled, kStopped, kShutdown };
-  enum class AxisBoot : std::uint8_t { kReset, kWaitBootUp, kConfiguring, kStarting, kReady, kFailed };
 
   struct Axis {
     const AxisConfig* cfg = nullptr;
     std::size_t index = 0;
-    std::vector<BootStep> plan;
-    canopen::SdoClient sdo{1, 1, 0};
-    AxisBoot boot = AxisBoot::kReset;
-    std::size_t boot_step = 0;
-    bool verifying = false;           // the write of plan[boot_step] is being read back
-    std::int64_t boot_deadline_ns = 0;
-    bool needs_boot = false;          // reconfigure at the next reset (lost, left operational)
-    bool offline = false;             // heartbeat or TPDOs lost
-    // heartbeat consumer
-    std::int64_t last_heartbeat_ns = 0;
-    canopen::NmtState nmt = canopen::NmtState::kBootUp;
-    // process data
-    std::uint16_t statusword = 0;
-    std::int64_t position = 0, velocity = 0, torque = 0;
-    std::uint16_t drive_error_code = 0;  // 0x603F if mapped
-    bool have_status = false;
-    std::array<bool, canopen::kMaxPdos> tpdo_seen{};
-    int missed_cycles = 0;
-    // stale feedback: the position and velocity of the last complete TPDO set, and for how
-    // many cycles in a row they did not change while the axis should move
-    std::int64_t last_position = 0, last_velocity = 0;
-    bool have_last_feedback = false;
-    int stale_cycles = 0;
-    // CiA 402
-    canopen::Cia402State state = canopen::Cia402State::kUnknown;
-    std::uint16_t controlword = 0;
-    canopen::Cia402State watched_state = canopen::Cia402State::kUnknown;
-    canopen::Cia402Goal watched_goal = canopen::Cia402Goal::kDisabled;
-    std::int64_t stuck_since_ns = -1;
-    bool resetting_fault = false;     // a fault reset of this drive is in progress
-    bool escalated = false;           // quick stop refused: disable voltage
-    bool fault_reported = false;
-    // EMCY
-    std::uint16_t emcy_code = 0;
-    std::uint8_t emcy_register = 0;
-    char emcy_text[112] = "";
-    // targets (raw units)
-    std::int64_t target_velocity = 0;
-    std::int64_t target_torque = 0;
+    BootSequencer boot;
+    Cia402Axis drive;
+  };
+  // What the parts report (ServoSink): stops go to latch(), log events to the queue.
+  class Sink final : public ServoSink {
+   public:
+    explicit Sink(ServoMaster& master) noexcept : master_(master) {}
+    void stop(msg::StopReason reason, std::int64_t now_ns, const char* text) noexcept override;
+    void log(ServoEvent::Level level, const char* text) noexcept override;
+
+   private:
+    ServoMaster& master_;
   };
 
   // boot
   void start_boot(Axis& a, std::int64_t now_ns) noexcept;
-  void boot_step(Axis& a, std::int64_t now_ns) noexcept;
-  void issue_boot_step(Axis& a, std::int64_t now_ns) noexcept;
   void boot_failed(Axis& a, const char* why, std::int64_t now_ns) noexcept;
+  void axis_operational(Axis& a, std::int64_t now_ns) noexcept;
   // frames
   void on_heartbeat(Axis& a, canopen::NmtState s, std::int64_t now_ns) noexcept;
-  void on_emcy(Axis& a, const canopen::CanFrame& f) noexcept;
-  void on_tpdo(Axis& a, int n, const canopen::CanFrame& f) noexcept;
   void on_error_frame(int bus, const canopen::CanFrame& f, std::int64_t now_ns) noexcept;
   // supervision and stops
+  void check_tpdo_sets(std::int64_t now_ns) noexcept;
+  void step_boot(std::int64_t now_ns) noexcept;
   void supervise(std::int64_t now_ns) noexcept;
-  // One complete TPDO set of `a` arrived for the last SYNC: is its feedback plausible?
-  void check_feedback(Axis& a, std::int64_t now_ns) noexcept;
   void latch(msg::StopReason reason, bool publish, std::int64_t now_ns, const char* fmt, ...) noexcept
       __attribute__((format(printf, 5, 6)));
+  void latch_text(msg::StopReason reason, bool publish, std::int64_t now_ns, const char* text) noexcept;
   void try_enable(std::int64_t now_ns) noexcept;
-  bool stream_fresh(std::int64_t now_ns) const noexcept;
   bool commands_small() const noexcept;
   void drive_axes(std::int64_t now_ns) noexcept;
   void emit_cycle_frames(std::int64_t now_ns) noexcept;
@@ -201,7 +142,7 @@ class ServoMaster {
   void event(ServoEvent::Level level, const char* fmt, ...) noexcept __attribute__((format(printf, 3, 4)));
   void push(int bus, const canopen::CanFrame& f) noexcept;
   Axis* axis_for(int bus, std::uint8_t node) noexcept;
-  const char* axis_label(const Axis& a) noexcept;  // "q2 (bus 0, node 5)" in a scratch buffer
+  canopen::FrameQueue& tx_of(const Axis& a) noexcept { return tx_[static_cast<std::size_t>(a.cfg->bus)]; }
 
   JointServoConfig config_;
   std::string self_name_;
@@ -212,9 +153,9 @@ class ServoMaster {
   std::array<canopen::PdoMapping, canopen::kMaxPdos> tpdo_maps_{};
   std::array<std::size_t, kMaxBuses> frames_last_cycle_{};
   std::int64_t cycle_ns_;
-  std::int64_t command_timeout_ns_;
   std::int64_t transition_timeout_ns_;
-  std::int64_t heartbeat_timeout_ns_;
+  Sink sink_{*this};
+  Supervisor supervisor_;
 
   Phase phase_ = Phase::kBoot;
   BootStatus boot_status_ = BootStatus::kBooting;
@@ -226,10 +167,7 @@ class ServoMaster {
   std::int64_t wall_offset_ns_ = 0;
   std::int64_t next_master_heartbeat_ns_ = 0;
 
-  // commands
-  bool have_command_ = false;
-  std::int64_t last_command_ns_ = 0;
-  std::int64_t stream_start_ns_ = 0;
+  // commands (the stream's deadline and freshness: supervisor_)
   std::array<double, kAxisCount> command_{};   // velocity (CSV) or torque (CST), SI
 
   // stops: stopped_ from a stop until the drives are enabled again; stops_ holds the own
@@ -254,8 +192,6 @@ class ServoMaster {
   msg::JointState state_msg_;
   FixedQueue<StopEvent, 8> stop_events_;
   FixedQueue<ServoEvent, 64> events_;
-  ServoCounters counters_;
-  char label_[48] = "";
 };
 
 }  // namespace dtr::joint_servo
