@@ -1,10 +1,13 @@
 #pragma once
 // A fixed-rate loop on CLOCK_MONOTONIC with absolute deadlines (no drift), keeping period
-// and jitter statistics for the health topic and the benchmarks. wait_next() never
+// and jitter statistics for the health topic and the benchmarks (its wake-ups measured by a
+// RateMeter, rate_meter.hpp, as every loop's rate is). wait_next() never
 // allocates; an overrun (a cycle longer than the period) is counted and the schedule
 // skips ahead rather than bursting to catch up.
 #include <cstdint>
 #include <ctime>
+
+#include "dtr/common/rate_meter.hpp"
 
 namespace dtr {
 
@@ -27,6 +30,8 @@ class PeriodicLoop {
   double period_s() const noexcept { return period_ns_ * 1e-9; }
   LoopStatistics statistics() const noexcept;
   void reset_statistics() noexcept;
+  // The wake-ups' periods and rate since the start (or reset_statistics()).
+  const RateMeter& meter() const noexcept { return meter_; }
 
   // Feeds one observed wake-up (exposed so the statistics can be tested with synthetic
   // times, without sleeping).
@@ -35,15 +40,9 @@ class PeriodicLoop {
  private:
   std::int64_t period_ns_;
   std::int64_t next_ns_ = 0;
-  std::int64_t last_wake_ns_ = 0;
-  std::uint64_t cycles_ = 0;
   std::uint64_t overruns_ = 0;
-  std::uint64_t periods_ = 0;
-  double sum_period_ = 0.0;
-  double sum_sq_dev_ = 0.0;
-  double min_period_ = 0.0;
-  double max_period_ = 0.0;
   double max_late_ = 0.0;
+  RateMeter meter_;
 };
 
 std::int64_t monotonic_ns() noexcept;
