@@ -72,6 +72,20 @@ TEST(HealthCounters, RegisteredInOrderAndPublishedInOneCall) {
   EXPECT_EQ(r.values[4], 0.25);
 }
 
+TEST(HealthCounters, OneTablePerSensorWithAPrefix) {
+  StandInReporter r;
+  HealthCounters<Node> front(kTable), rear(kTable);
+  front.register_on(r, "front.");
+  rear.register_on(r, "rear.");
+  ASSERT_EQ(r.names.size(), 6u);
+  EXPECT_EQ(r.names[0], "front.steps");
+  EXPECT_EQ(r.names[5], "rear.force_ratio");
+  front.publish(r, Node{1, 0, 0.0});
+  rear.publish(r, Node{2, 0, 0.0});
+  EXPECT_EQ(r.values[0], 1.0);
+  EXPECT_EQ(r.values[3], 2.0);
+}
+
 TEST(HealthCounters, TheReportersCapAndInterleavedSlotsAreErrors) {
   StandInReporter full;
   full.cap = 4;

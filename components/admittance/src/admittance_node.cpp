@@ -20,11 +20,13 @@
 #include "dtr/admittance/input_mailbox.hpp"
 #include "dtr/admittance/output_messages.hpp"
 #include "dtr/common/dds.hpp"
+#include "dtr/common/health_counters.hpp"
 #include "dtr/common/health_reporter.hpp"
 #include "dtr/common/identity.hpp"
 #include "dtr/common/lifecycle.hpp"
 #include "dtr/common/message_validation.hpp"
 #include "dtr/common/periodic_loop.hpp"
+#include "dtr/common/rate_meter.hpp"
 #include "dtr/common/topics.hpp"
 
 namespace dtr::admittance::cli {
@@ -69,23 +71,29 @@ class AdmittanceNode : public Component {
     inputs_w_ = participant_->make_writer<msg::AdmittanceStepInputs>(topics::kAdmittanceInputs);
     health_ = std::make_unique<HealthReporter>(*participant_, kName, cfg_.rate_hz,
                                                cfg_.output.health_period_s);
-    c_steps_ = health_->add_counter("steps");
-    c_state_ = health_->add_counter("state");
-    c_stops_ = health_->add_counter("own_stops");
-    c_refused_ = health_->add_counter("gains_refused");
-    c_accepted_ = health_->add_counter("gains_accepted");
-    c_scale_ = health_->add_counter("time_scale");
-    c_ratio_ = health_->add_counter("force_ratio");
-    c_figure_ = health_->add_counter("figure_index");
-    c_kh_ = health_->add_counter("kh_x");
-    c_dh_ = health_->add_counter("dh_x");
-    c_limited_ = health_->add_counter("limited_steps");
-    c_wrench_rej_ = health_->add_counter("wrench_rejected");
-    c_joint_rej_ = health_->add_counter("joints_rejected");
-    c_publish_err_ = health_->add_counter("publish_errors");
-    c_idle_ = health_->add_counter("clock_steps");
-    // Joint-state and leg-track samples the reader never got (seq gaps).
-    c_late_ = health_->add_counter("inputs_lost");
+    // The health counters on dtr/health (names relied on by tools, the fault matrix, docs).
+    // inputs_lost: joint-state and leg-track samples the reader never got (seq gaps).
+    using C = HealthCounter<AdmittanceNode>;
+    static const C kHealthCounters[] = {
+        {"steps", [](const AdmittanceNode& n) noexcept { return static_cast<double>(n.steps_); }},
+        {"state", [](const AdmittanceNode& n) noexcept { return static_cast<double>(static_cast<int>(n.out_.state)); }},
+        {"own_stops", [](const AdmittanceNode& n) noexcept { return static_cast<double>(n.core_->counters().own_stops); }},
+        {"gains_refused", [](const AdmittanceNode& n) noexcept { return static_cast<double>(n.core_->counters().gains_refused); }},
+        {"gains_accepted", [](const AdmittanceNode& n) noexcept { return static_cast<double>(n.core_->counters().gains_accepted); }},
+        {"time_scale", [](const AdmittanceNode& n) noexcept { return n.out_.time_scale; }},
+        {"force_ratio", [](const AdmittanceNode& n) noexcept { return n.out_.force_ratio; }},
+        {"figure_index", [](const AdmittanceNode& n) noexcept { return static_cast<double>(n.out_.figure_index); }},
+        {"kh_x", [](const AdmittanceNode& n) noexcept { return n.core_->estimator().kh()[0]; }},
+        {"dh_x", [](const AdmittanceNode& n) noexcept { return n.core_->estimator().dh()[0]; }},
+        {"limited_steps", [](const AdmittanceNode& n) noexcept { return static_cast<double>(n.core_->counters().limited_steps); }},
+        {"wrench_rejected", [](const AdmittanceNode& n) noexcept { return static_cast<double>(n.wrench_rejected_seen_); }},
+        {"joints_rejected", [](const AdmittanceNode& n) noexcept { return static_cast<double>(n.joints_rejected_seen_); }},
+        {"publish_errors", [](const AdmittanceNode& n) noexcept { return static_cast<double>(n.publish_errors_); }},
+        {"clock_steps", [](const AdmittanceNode& n) noexcept { return static_cast<double>(n.clock_steps_); }},
+        {"inputs_lost", [](const AdmittanceNode& n) noexcept { return static_cast<double>(n.joints_missed_ + n.legs_missed_); }},
+    };
+    health_counters_ = HealthCounters<AdmittanceNode>(kHealthCounters);
+    health_counters_.register_on(*health_);
     spdlog::info("dtr-admittance: {} mode, lesson {} ({} figures at {} bars/min, student {}), "
                  "figures from {}",
                  mode_name(cfg_.mode), lesson_path, core_->motion_generator().lesson_length(),
@@ -308,24 +316,8 @@ class AdmittanceNode : public Component {
       count_error(couple_w_.write(couple_msg_));
     }
 
-    const CoreCounters& k = core_->counters();
-    health_->set_counter(c_steps_, static_cast<double>(steps_));
-    health_->set_counter(c_state_, static_cast<double>(static_cast<int>(out_.state)));
-    health_->set_counter(c_stops_, static_cast<double>(k.own_stops));
-    health_->set_counter(c_refused_, static_cast<double>(k.gains_refused));
-    health_->set_counter(c_accepted_, static_cast<double>(k.gains_accepted));
-    health_->set_counter(c_scale_, out_.time_scale);
-    health_->set_counter(c_ratio_, out_.force_ratio);
-    health_->set_counter(c_figure_, static_cast<double>(out_.figure_index));
-    health_->set_counter(c_kh_, core_->estimator().kh()[0]);
-    health_->set_counter(c_dh_, core_->estimator().dh()[0]);
-    health_->set_counter(c_limited_, static_cast<double>(k.limited_steps));
-    health_->set_counter(c_wrench_rej_, static_cast<double>(wrench_rejected_seen_));
-    health_->set_counter(c_joint_rej_, static_cast<double>(joints_rejected_seen_));
-    health_->set_counter(c_publish_err_, static_cast<double>(publish_errors_));
-    health_->set_counter(c_idle_, static_cast<double>(clock_steps_));
-    health_->set_counter(c_late_, static_cast<double>(joints_missed_ + legs_missed_));
-    rate_.record(last_step_mono_);
+    health_counters_.publish(*health_, *this);
+    rate_.tick(last_step_mono_);
     health_->set_loop_rate(rate_.hz());
   }
 
@@ -350,22 +342,6 @@ class AdmittanceNode : public Component {
     }
   }
 
-  // Steps per second over the last health period.
-  struct Rate {
-    std::int64_t start = 0;
-    std::uint64_t n = 0;
-    double value = 0.0;
-    void record(std::int64_t now) noexcept {
-      if (start == 0) start = now;
-      ++n;
-      if (now - start >= 1'000'000'000LL) {
-        value = static_cast<double>(n) * 1e9 / static_cast<double>(now - start);
-        start = now;
-        n = 0;
-      }
-    }
-    double hz() const noexcept { return value; }
-  };
 
   CommonOptions common_;
   RunOptions opts_;
@@ -387,9 +363,7 @@ class AdmittanceNode : public Component {
   Writer<msg::StopRequest> stop_w_;
   Writer<msg::AdmittanceStepInputs> inputs_w_;
   std::unique_ptr<HealthReporter> health_;
-  std::size_t c_steps_ = 0, c_state_ = 0, c_stops_ = 0, c_refused_ = 0, c_accepted_ = 0,
-              c_scale_ = 0, c_ratio_ = 0, c_figure_ = 0, c_kh_ = 0, c_dh_ = 0, c_limited_ = 0,
-              c_wrench_rej_ = 0, c_joint_rej_ = 0, c_publish_err_ = 0, c_idle_ = 0, c_late_ = 0;
+  HealthCounters<AdmittanceNode> health_counters_;
 
   InputMailbox mailbox_;
   std::uint64_t last_joint_seq_ = 0;
@@ -425,7 +399,7 @@ class AdmittanceNode : public Component {
   unsigned decimation_ = 0;
   std::uint64_t resets_seen_ = 0;
   std::uint64_t refused_seen_ = 0;
-  Rate rate_;
+  RateMeter rate_{0.0, 1.0};  // steps per second, over windows of 1 s
 };
 
 }  // namespace

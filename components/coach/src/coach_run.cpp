@@ -21,6 +21,7 @@
 #include "dtr/coach/coach_node.hpp"
 #include "dtr/common/cli.hpp"
 #include "dtr/common/dds.hpp"
+#include "dtr/common/health_counters.hpp"
 #include "dtr/common/health_reporter.hpp"
 #include "dtr/common/lifecycle.hpp"
 #include "dtr/common/periodic_loop.hpp"
@@ -67,13 +68,20 @@ class CoachComponent : public Component {
     feedback_w_ = participant_->make_writer<msg::CoachFeedback>(topics::kFeedback);
     inputs_w_ = participant_->make_writer<msg::CoachStepInput>(topics::kCoachInputs);
     health_.emplace(*participant_, identity::kCoach, 0.0);
-    c_scored_ = health_->add_counter("practices_scored");
-    c_rej_samples_ = health_->add_counter("rejected_samples");
-    c_rej_events_ = health_->add_counter("rejected_events");
-    c_cps_ = health_->add_counter("cps");
-    c_missed_ = health_->add_counter("couple_states_missed");
-    c_late_ = health_->add_counter("events_late");
-    c_redelivered_ = health_->add_counter("events_redelivered");
+    // The health counters on dtr/health (names relied on by tools, the fault matrix, docs).
+    using C = HealthCounter<CoachComponent>;
+    static const C kHealthCounters[] = {
+        {"practices_scored",
+         [](const CoachComponent& c) noexcept { return static_cast<double>(c.node_->coach().session().scored); }},
+        {"rejected_samples", [](const CoachComponent& c) noexcept { return static_cast<double>(c.node_->rejected_samples()); }},
+        {"rejected_events", [](const CoachComponent& c) noexcept { return static_cast<double>(c.node_->rejected_events()); }},
+        {"cps", [](const CoachComponent& c) noexcept { return static_cast<double>(c.node_->coach().student().cps.cps); }},
+        {"couple_states_missed", [](const CoachComponent& c) noexcept { return static_cast<double>(c.couple_missed_); }},
+        {"events_late", [](const CoachComponent& c) noexcept { return static_cast<double>(c.order_.late_events()); }},
+        {"events_redelivered", [](const CoachComponent& c) noexcept { return static_cast<double>(c.redelivered_); }},
+    };
+    health_counters_ = HealthCounters<CoachComponent>(kHealthCounters);
+    health_counters_.register_on(*health_);
     // Latched: the controller starts with this student's gains, the face with their CPS.
     node_->initial_outputs(wall_time_ns(), gains_, feedback_);
     // Starting: the events reader gets the controller's history (reliable) after the couple
@@ -455,13 +463,7 @@ class CoachComponent : public Component {
     prune();
     if (!health_) return;
     health_->set_state(msg::LC_ACTIVE);
-    health_->set_counter(c_scored_, static_cast<double>(node_->coach().session().scored));
-    health_->set_counter(c_rej_samples_, static_cast<double>(node_->rejected_samples()));
-    health_->set_counter(c_rej_events_, static_cast<double>(node_->rejected_events()));
-    health_->set_counter(c_cps_, node_->coach().student().cps.cps);
-    health_->set_counter(c_missed_, static_cast<double>(couple_missed_));
-    health_->set_counter(c_late_, static_cast<double>(order_.late_events()));
-    health_->set_counter(c_redelivered_, static_cast<double>(redelivered_));
+    health_counters_.publish(*health_, *this);
     health_->maybe_publish(wall_time_ns());
   }
 
@@ -504,8 +506,7 @@ class CoachComponent : public Component {
   Writer<msg::CoachStepInput> inputs_w_;
   msg::CoachStepInput input_msg_;
   std::optional<HealthReporter> health_;
-  std::size_t c_scored_ = 0, c_rej_samples_ = 0, c_rej_events_ = 0, c_cps_ = 0, c_missed_ = 0, c_late_ = 0,
-              c_redelivered_ = 0;
+  HealthCounters<CoachComponent> health_counters_;
   CoachInputOrder order_;
   std::uint64_t last_couple_seq_ = 0;
   std::uint64_t couple_missed_ = 0;

@@ -45,27 +45,39 @@ FaceNode::FaceNode(CommonOptions common, LiveOptions live)
 
 FaceNode::~FaceNode() = default;
 
+// The health counters on dtr/health (names relied on by tools, the fault matrix and docs).
+// mode: 0 waiting, 1 live, 2 stale, 3 results.
+#define DTR_FACE_COUNTER(name, expr) \
+  HealthCounter<FaceNode> { name, [](const FaceNode& n) noexcept { return static_cast<double>(expr); } }
+const HealthCounter<FaceNode> FaceNode::kHealthCounters[] = {
+    DTR_FACE_COUNTER("frames_rendered", n.frames_rendered_),
+    DTR_FACE_COUNTER("frames_shown", n.outputs_->shown()),
+    DTR_FACE_COUNTER("video_frames", n.outputs_->video_frames()),
+    DTR_FACE_COUNTER("video_dropped", n.outputs_->video_dropped()),
+    DTR_FACE_COUNTER("snapshots", n.outputs_->snapshots()),
+    DTR_FACE_COUNTER("feedback_accepted", n.machine_->counters().feedback_accepted),
+    DTR_FACE_COUNTER("feedback_rejected", n.machine_->counters().feedback_rejected),
+    DTR_FACE_COUNTER("figures_accepted", n.machine_->counters().figure_accepted),
+    DTR_FACE_COUNTER("figures_rejected", n.machine_->counters().figure_rejected),
+    DTR_FACE_COUNTER("colour_mismatch", n.machine_->counters().colour_mismatch),
+    DTR_FACE_COUNTER("mode", n.machine_->state().mode),
+    DTR_FACE_COUNTER("latency_ms", n.latency_last_ms_),
+    DTR_FACE_COUNTER("latency_mean_ms",
+                     n.latency_count_ ? n.latency_sum_ms_ / static_cast<double>(n.latency_count_) : 0.0),
+    DTR_FACE_COUNTER("latency_max_ms", n.latency_max_ms_),
+    DTR_FACE_COUNTER("render_ms_mean",
+                     n.frames_rendered_ ? n.render_ms_sum_ / static_cast<double>(n.frames_rendered_) : 0.0),
+};
+#undef DTR_FACE_COUNTER
+
 void FaceNode::configure() {
   cfg_ = FaceConfig::load_file(common_.config);
   participant_ = std::make_unique<Participant>(common_.dds(identity::kFace));
   feedback_ = participant_->make_reader<msg::CoachFeedback>(topics::kFeedback);
   figures_ = participant_->make_reader<msg::FigureEvent>(topics::kFigureEvent);
   health_ = std::make_unique<HealthReporter>(*participant_, identity::kFace, cfg_->screen.fps);
-  slot_.frames = health_->add_counter("frames_rendered");
-  slot_.shown = health_->add_counter("frames_shown");
-  slot_.video = health_->add_counter("video_frames");
-  slot_.video_dropped = health_->add_counter("video_dropped");
-  slot_.snapshots = health_->add_counter("snapshots");
-  slot_.fb_ok = health_->add_counter("feedback_accepted");
-  slot_.fb_bad = health_->add_counter("feedback_rejected");
-  slot_.fig_ok = health_->add_counter("figures_accepted");
-  slot_.fig_bad = health_->add_counter("figures_rejected");
-  slot_.mismatch = health_->add_counter("colour_mismatch");
-  slot_.mode = health_->add_counter("mode");  // 0 waiting, 1 live, 2 stale, 3 results
-  slot_.latency = health_->add_counter("latency_ms");
-  slot_.latency_mean = health_->add_counter("latency_mean_ms");
-  slot_.latency_max = health_->add_counter("latency_max_ms");
-  slot_.render_ms = health_->add_counter("render_ms_mean");
+  health_counters_ = HealthCounters<FaceNode>(kHealthCounters);
+  health_counters_.register_on(*health_);
   machine_ = std::make_unique<FaceStateMachine>(*cfg_);
   renderer_ = std::make_unique<FaceRenderer>(*cfg_);
   health_->set_state(msg::LC_INACTIVE);
@@ -197,28 +209,10 @@ int FaceNode::run() {
 void FaceNode::update_health(std::int64_t now_ns) noexcept {
   (void)now_ns;
   if (loop_ != nullptr) {
-    const LoopStatistics st = loop_->statistics();
-    if (st.mean_period_s > 0) health_->set_loop_rate(1.0 / st.mean_period_s);
-    health_->set_deadline_misses(st.overruns);
+    if (const double hz = loop_->meter().mean_hz(); hz > 0) health_->set_loop_rate(hz);
+    health_->set_deadline_misses(loop_->statistics().overruns);
   }
-  const auto& c = machine_->counters();
-  health_->set_counter(slot_.frames, static_cast<double>(frames_rendered_));
-  health_->set_counter(slot_.shown, static_cast<double>(outputs_->shown()));
-  health_->set_counter(slot_.video, static_cast<double>(outputs_->video_frames()));
-  health_->set_counter(slot_.video_dropped, static_cast<double>(outputs_->video_dropped()));
-  health_->set_counter(slot_.snapshots, static_cast<double>(outputs_->snapshots()));
-  health_->set_counter(slot_.fb_ok, static_cast<double>(c.feedback_accepted));
-  health_->set_counter(slot_.fb_bad, static_cast<double>(c.feedback_rejected));
-  health_->set_counter(slot_.fig_ok, static_cast<double>(c.figure_accepted));
-  health_->set_counter(slot_.fig_bad, static_cast<double>(c.figure_rejected));
-  health_->set_counter(slot_.mismatch, static_cast<double>(c.colour_mismatch));
-  health_->set_counter(slot_.mode, static_cast<double>(machine_->state().mode));
-  health_->set_counter(slot_.latency, latency_last_ms_);
-  health_->set_counter(slot_.latency_mean,
-                       latency_count_ ? latency_sum_ms_ / static_cast<double>(latency_count_) : 0.0);
-  health_->set_counter(slot_.latency_max, latency_max_ms_);
-  health_->set_counter(slot_.render_ms,
-                       frames_rendered_ ? render_ms_sum_ / static_cast<double>(frames_rendered_) : 0.0);
+  health_counters_.publish(*health_, *this);
   health_->maybe_publish(wall_time_ns());
 }
 

@@ -9,6 +9,7 @@
 
 #include "dtr/common/cli.hpp"
 #include "dtr/common/dds.hpp"
+#include "dtr/common/health_counters.hpp"
 #include "dtr/common/health_reporter.hpp"
 #include "dtr/common/lifecycle.hpp"
 #include "dtr/common/periodic_loop.hpp"
@@ -64,10 +65,8 @@ class FaceNode : public Component {
   FaceMode logged_mode_ = FaceMode::waiting;
   PeriodicLoop* loop_ = nullptr;
 
-  struct Slots {
-    std::size_t frames, shown, video, video_dropped, snapshots, fb_ok, fb_bad, fig_ok, fig_bad, mismatch, mode,
-        latency, latency_mean, latency_max, render_ms;
-  } slot_{};
+  static const HealthCounter<FaceNode> kHealthCounters[15];
+  HealthCounters<FaceNode> health_counters_;
 };
 
 }  // namespace dtr::face

@@ -14,6 +14,30 @@
 #include "dtr/rdt/units.hpp"
 
 namespace dtr::ft {
+
+// The health counters on dtr/health (names relied on by tools, the fault matrix and docs).
+#define DTR_FT_COUNTER(name, expr) \
+  HealthCounter<FtSensorNode> { name, [](const FtSensorNode& n) noexcept { return static_cast<double>(expr); } }
+const HealthCounter<FtSensorNode> FtSensorNode::kHealthCounters[] = {
+    DTR_FT_COUNTER("records", n.core_->counters().accepted),
+    DTR_FT_COUNTER("rate_hz", n.records_rate_hz_),
+    DTR_FT_COUNTER("lost", n.core_->sequence().lost()),
+    DTR_FT_COUNTER("malformed", n.core_->counters().malformed),
+    DTR_FT_COUNTER("faults", n.core_->counters().faults),
+    DTR_FT_COUNTER("out_of_order", n.core_->sequence().old()),
+    DTR_FT_COUNTER("skipped_stale", n.skipped_),
+    DTR_FT_COUNTER("stream_restarts", n.core_->sequence().restarts()),
+    DTR_FT_COUNTER("implausible", n.core_->sequence().implausible()),
+    DTR_FT_COUNTER("status_faults", n.core_->counters().status_faults),
+    DTR_FT_COUNTER("timeouts", n.core_->counters().timeouts),
+    DTR_FT_COUNTER("saturation_faults", n.core_->counters().saturation_faults),
+    DTR_FT_COUNTER("nonfinite_faults", n.core_->counters().nonfinite_faults),
+    DTR_FT_COUNTER("joint_state_faults", n.core_->counters().joint_state_faults),
+    DTR_FT_COUNTER("latency_p50_us", n.latency_.percentile_us(50.0)),
+    DTR_FT_COUNTER("latency_p99_us", n.latency_.percentile_us(99.0)),
+    DTR_FT_COUNTER("latency_max_us", n.latency_.max_us()),
+};
+#undef DTR_FT_COUNTER
 namespace {
 
 volatile std::sig_atomic_t g_bias_requested = 0;
@@ -68,23 +92,8 @@ void FtSensorNode::configure() {
   stop_writer_ = participant_->make_writer<msg::StopRequest>(topics::kStop);
   joint_reader_ = participant_->make_reader<msg::JointState>(topics::kJointState);
   health_.emplace(*participant_, identity::kFtSensor, config_.rate_hz, config_.health_period_s);
-  c_records_ = health_->add_counter("records");
-  c_rate_ = health_->add_counter("rate_hz");
-  c_lost_ = health_->add_counter("lost");
-  c_malformed_ = health_->add_counter("malformed");
-  c_faults_ = health_->add_counter("faults");
-  c_old_ = health_->add_counter("out_of_order");
-  c_skipped_ = health_->add_counter("skipped_stale");
-  c_restarts_ = health_->add_counter("stream_restarts");
-  c_implausible_ = health_->add_counter("implausible");
-  c_status_ = health_->add_counter("status_faults");
-  c_timeouts_ = health_->add_counter("timeouts");
-  c_saturation_ = health_->add_counter("saturation_faults");
-  c_nonfinite_ = health_->add_counter("nonfinite_faults");
-  c_joint_ = health_->add_counter("joint_state_faults");
-  c_p50_ = health_->add_counter("latency_p50_us");
-  c_p99_ = health_->add_counter("latency_p99_us");
-  c_max_ = health_->add_counter("latency_max_us");
+  health_counters_ = HealthCounters<FtSensorNode>(kHealthCounters);
+  health_counters_.register_on(*health_);
   health_->set_state(msg::LC_INACTIVE);
 
   wrench_msg_.frame_id(config_.output_frame.substr(0, 31));
@@ -121,7 +130,7 @@ void FtSensorNode::activate() {
     poll_joint_state(t);
     drain(t);
   }
-  window_start_ns_ = monotonic_ns();
+  rate_.start(monotonic_ns());
   health_->set_state(msg::LC_ACTIVE);
   spdlog::info("RDT stream from {} started", client_->peer());
 }
@@ -248,7 +257,7 @@ void FtSensorNode::publish_wrench(const WrenchOut& w, bool measure_latency) noex
     return;
   }
   ++published_;
-  ++window_published_;
+  rate_.tick(monotonic_ns());
   if (measure_latency) latency_.add(wall_time_ns() - w.stamp_ns);
 }
 
@@ -265,30 +274,13 @@ void FtSensorNode::report(std::int64_t now_ns, bool force) noexcept {
   if (!force && now_ns < next_report_ns_) return;
   next_report_ns_ = now_ns + static_cast<std::int64_t>(config_.health_period_s * 1e9);
   const FtCounters& c = core_->counters();
-  const double window_s = static_cast<double>(now_ns - window_start_ns_) * 1e-9;
+  const double window_s = rate_.close_window(now_ns);
   if (window_s > 0.0) {
-    health_->set_counter(c_rate_, static_cast<double>(c.accepted - window_accepted_) / window_s);
-    health_->set_loop_rate(static_cast<double>(window_published_) / window_s);
+    records_rate_hz_ = static_cast<double>(c.accepted - window_accepted_) / window_s;
+    health_->set_loop_rate(rate_.hz());  // the wrenches published per second
   }
-  window_start_ns_ = now_ns;
   window_accepted_ = c.accepted;
-  window_published_ = 0;
-  health_->set_counter(c_records_, static_cast<double>(c.accepted));
-  health_->set_counter(c_lost_, static_cast<double>(core_->sequence().lost()));
-  health_->set_counter(c_malformed_, static_cast<double>(c.malformed));
-  health_->set_counter(c_faults_, static_cast<double>(c.faults));
-  health_->set_counter(c_old_, static_cast<double>(core_->sequence().old()));
-  health_->set_counter(c_skipped_, static_cast<double>(skipped_));
-  health_->set_counter(c_restarts_, static_cast<double>(core_->sequence().restarts()));
-  health_->set_counter(c_implausible_, static_cast<double>(core_->sequence().implausible()));
-  health_->set_counter(c_status_, static_cast<double>(c.status_faults));
-  health_->set_counter(c_timeouts_, static_cast<double>(c.timeouts));
-  health_->set_counter(c_saturation_, static_cast<double>(c.saturation_faults));
-  health_->set_counter(c_nonfinite_, static_cast<double>(c.nonfinite_faults));
-  health_->set_counter(c_joint_, static_cast<double>(c.joint_state_faults));
-  health_->set_counter(c_p50_, latency_.percentile_us(50.0));
-  health_->set_counter(c_p99_, latency_.percentile_us(99.0));
-  health_->set_counter(c_max_, latency_.max_us());
+  health_counters_.publish(*health_, *this);
   health_->set_deadline_misses(wrench_writer_.counters().deadline_missed.load());
   health_->maybe_publish(wall_time_ns(), true);
 }

@@ -9,10 +9,12 @@
 
 #include "dtr/common/cli.hpp"
 #include "dtr/common/dds.hpp"
+#include "dtr/common/health_counters.hpp"
 #include "dtr/common/health_reporter.hpp"
 #include "dtr/common/identity.hpp"
 #include "dtr/common/stop_latch.hpp"
 #include "dtr/common/lifecycle.hpp"
+#include "dtr/common/rate_meter.hpp"
 #include "dtr/common/robot_model.hpp"
 #include "dtr/ft_sensor/ft_core.hpp"
 #include "dtr/ft_sensor/ft_sensor_config.hpp"
@@ -64,17 +66,15 @@ class FtSensorNode : public Component {
   std::array<rdt::Record, rdt::kMaxRecordsPerDatagram> records_{};
   LatencyHistogram latency_{20000.0, 1.0};
 
-  // health counter slots and the rate window
-  std::size_t c_records_ = 0, c_rate_ = 0, c_lost_ = 0, c_malformed_ = 0, c_faults_ = 0,
-              c_old_ = 0, c_skipped_ = 0, c_restarts_ = 0, c_implausible_ = 0, c_status_ = 0, c_timeouts_ = 0,
-              c_saturation_ = 0, c_nonfinite_ = 0, c_joint_ = 0, c_p50_ = 0, c_p99_ = 0,
-              c_max_ = 0;
+  // the health counters (one table, ft_sensor_node.cpp) and the rate window
+  static const HealthCounter<FtSensorNode> kHealthCounters[17];
+  HealthCounters<FtSensorNode> health_counters_;
+  RateMeter rate_;               // the wrenches published, per health report
+  double records_rate_hz_ = 0.0; // records accepted per second in the last report's window
   std::uint64_t published_ = 0;
   std::uint64_t skipped_ = 0;
   std::uint64_t write_errors_ = 0;
-  std::int64_t window_start_ns_ = 0;
   std::uint64_t window_accepted_ = 0;
-  std::uint64_t window_published_ = 0;
   std::int64_t next_report_ns_ = 0;
 };
 

@@ -12,6 +12,45 @@
 
 namespace dtr::joint_servo {
 
+// The health counters on dtr/health (names relied on by tools, the fault matrix and docs).
+double JointServoNode::transport_sum(const JointServoNode& n,
+                                     const std::atomic<std::uint64_t> canopen::TransportCounters::*field) noexcept {
+  std::uint64_t sum = 0;
+  for (const auto& t : n.transports_) sum += (t->counters().*field).load();
+  return static_cast<double>(sum);
+}
+
+#define DTR_SERVO_COUNTER(name, field)                                                                   \
+  HealthCounter<JointServoNode> {                                                                        \
+    name, [](const JointServoNode& n) noexcept { return static_cast<double>(n.master_->counters().field); } \
+  }
+#define DTR_TRANSPORT_COUNTER(name, field)                                                              \
+  HealthCounter<JointServoNode> {                                                                       \
+    name, [](const JointServoNode& n) noexcept { return transport_sum(n, &canopen::TransportCounters::field); } \
+  }
+const HealthCounter<JointServoNode> JointServoNode::kHealthCounters[] = {
+    DTR_SERVO_COUNTER("cycles", cycles),
+    DTR_SERVO_COUNTER("commands", commands),
+    DTR_SERVO_COUNTER("stops", stops),
+    DTR_SERVO_COUNTER("tpdo_missed", tpdo_missed),
+    DTR_SERVO_COUNTER("emcy", emcy),
+    DTR_SERVO_COUNTER("heartbeats_lost", heartbeats_lost),
+    DTR_SERVO_COUNTER("bus_errors", bus_errors),
+    DTR_SERVO_COUNTER("error_passive", error_passive),
+    DTR_SERVO_COUNTER("resets", resets),
+    DTR_SERVO_COUNTER("clamped_targets", clamped_targets),
+    DTR_SERVO_COUNTER("invalid_commands", invalid_commands),
+    DTR_SERVO_COUNTER("reboots", reboots),
+    DTR_TRANSPORT_COUNTER("tx_frames", tx_frames),
+    DTR_TRANSPORT_COUNTER("rx_frames", rx_frames),
+    DTR_TRANSPORT_COUNTER("rx_malformed", rx_malformed),
+    DTR_TRANSPORT_COUNTER("tx_dropped", tx_dropped),
+    DTR_SERVO_COUNTER("stale_feedback", stale_feedback),
+    DTR_SERVO_COUNTER("master_heartbeats", master_heartbeats),
+};
+#undef DTR_SERVO_COUNTER
+#undef DTR_TRANSPORT_COUNTER
+
 using namespace dtr::canopen;
 
 void JointServoNode::configure() {
@@ -44,12 +83,8 @@ void JointServoNode::configure() {
   // The servo starts stopped until the operator's reset (ServoMaster): its STOP replaces the
   // request a previous run left standing (docs/safety.md), so the controller holds meanwhile.
   publish_outputs();
-  for (const char* n : {"cycles", "commands", "stops", "tpdo_missed", "emcy", "heartbeats_lost",
-                        "bus_errors", "error_passive", "resets", "clamped_targets", "invalid_commands",
-                        "reboots", "tx_frames", "rx_frames", "rx_malformed", "tx_dropped", "stale_feedback",
-                        "master_heartbeats"}) {
-    health_slots_.push_back(health_->add_counter(n));
-  }
+  health_counters_ = HealthCounters<JointServoNode>(kHealthCounters);
+  health_counters_.register_on(*health_);
   health_->set_state(msg::LC_INACTIVE);
 }
 
@@ -195,24 +230,7 @@ int JointServoNode::run() {
       if (const char* e = state_writer_.write(state_out_)) spdlog::error("joint state not published: {}", e);
     }
     publish_outputs();
-    const ServoCounters& c = master_->counters();
-    std::uint64_t tx = 0, rx = 0, bad = 0, dropped = 0;
-    for (const auto& t : transports_) {
-      tx += t->counters().tx_frames;
-      rx += t->counters().rx_frames;
-      bad += t->counters().rx_malformed;
-      dropped += t->counters().tx_dropped;
-    }
-    const double values[] = {static_cast<double>(c.cycles),        static_cast<double>(c.commands),
-                             static_cast<double>(c.stops),         static_cast<double>(c.tpdo_missed),
-                             static_cast<double>(c.emcy),          static_cast<double>(c.heartbeats_lost),
-                             static_cast<double>(c.bus_errors),    static_cast<double>(c.error_passive),
-                             static_cast<double>(c.resets),        static_cast<double>(c.clamped_targets),
-                             static_cast<double>(c.invalid_commands), static_cast<double>(c.reboots),
-                             static_cast<double>(tx),              static_cast<double>(rx),
-                             static_cast<double>(bad),             static_cast<double>(dropped),
-                             static_cast<double>(c.stale_feedback), static_cast<double>(c.master_heartbeats)};
-    for (std::size_t i = 0; i < health_slots_.size(); ++i) health_->set_counter(health_slots_[i], values[i]);
+    health_counters_.publish(*health_, *this);
     const LoopStatistics st = loop.statistics();
     if (st.mean_period_s > 0) health_->set_loop_rate(1.0 / st.mean_period_s);
     health_->set_deadline_misses(st.overruns + command_reader_.counters().deadline_missed.load());

@@ -2,6 +2,7 @@
 // The thin shell of dtr-joint-servo: the transports (one per bus), DDS (joint commands and
 // stop requests in; joint states, stop requests and health out) and the clock around the
 // ServoMaster core.
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "dtr/canopen/can_transport.hpp"
 #include "dtr/common/cli.hpp"
 #include "dtr/common/dds.hpp"
+#include "dtr/common/health_counters.hpp"
 #include "dtr/common/health_reporter.hpp"
 #include "dtr/common/lifecycle.hpp"
 #include "dtr/joint_servo/bus_plan.hpp"
@@ -49,7 +51,10 @@ class JointServoNode : public Component {
   Writer<msg::JointState> state_writer_;
   Writer<msg::StopRequest> stop_writer_;
   std::unique_ptr<HealthReporter> health_;
-  std::vector<std::size_t> health_slots_;
+  static const HealthCounter<JointServoNode> kHealthCounters[18];
+  static double transport_sum(const JointServoNode& n,
+                              const std::atomic<std::uint64_t> canopen::TransportCounters::*field) noexcept;
+  HealthCounters<JointServoNode> health_counters_;
   msg::JointCommand command_;
   msg::StopRequest stop_in_;
   msg::JointState state_out_;

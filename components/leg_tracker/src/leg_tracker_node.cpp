@@ -84,20 +84,11 @@ void LegTrackerNode::configure() {
   sensors_.resize(config_.lrfs.size());
   for (std::size_t i = 0; i < sensors_.size(); ++i) {
     const std::string n = short_name(config_.lrfs[i].frame);
-    Sensor& s = sensors_[i];
-    s.slot_scans = health_->add_counter(n + ".scans");
-    s.slot_checksum = health_->add_counter(n + ".checksum_errors");
-    s.slot_corrupt = health_->add_counter(n + ".corrupt_lines");
-    s.slot_status = health_->add_counter(n + ".status_errors");
-    s.slot_reconnects = health_->add_counter(n + ".reconnects");
-    s.slot_implausible = health_->add_counter(n + ".implausible_stamps");
+    sensors_[i].health = HealthCounters<ClientCounters>(kSensorHealth);
+    sensors_[i].health.register_on(*health_, n);
   }
-  slot_losses_ = health_->add_counter("track_losses");
-  slot_confidence_ = health_->add_counter("legs_confidence");
-  slot_stale_ = health_->add_counter("stale_scans");
-  slot_proc_max_ = health_->add_counter("step_us_max");
-  slot_proc_mean_ = health_->add_counter("step_us_mean");
-  slot_odometry_ = health_->add_counter("odometry");
+  health_counters_ = HealthCounters<LegTrackerNode>(kHealthCounters);
+  health_counters_.register_on(*health_);
   scan_msg_.ranges().reserve(msg::MAX_SCAN_POINTS);
   inputs_.reserve(sensors_.size());
   health_->set_state(msg::LC_INACTIVE);
@@ -113,7 +104,8 @@ void LegTrackerNode::activate() {
     sensors_[i].client = std::make_unique<ScipClient>(config_.lrfs[i], config_.driver);
   }
   health_->set_state(msg::LC_ACTIVE);
-  last_step_mono_ns_ = period_start_ns_ = monotonic_ns();
+  last_step_mono_ns_ = monotonic_ns();
+  rate_.start(last_step_mono_ns_);
 }
 
 void LegTrackerNode::publish_scan(const Sensor& s, const DecodedScan& scan) noexcept {
@@ -191,7 +183,7 @@ void LegTrackerNode::step_tracker(std::int64_t mono_ns, std::int64_t wall_ns) no
   legs_msg_.partner_velocity({out.partner_velocity.x(), out.partner_velocity.y()});
   legs_msg_.confidence(out.confidence);
   if (const char* e = legs_writer_.write(legs_msg_)) spdlog::warn("dtr/legs not written: {}", e);
-  ++steps_in_period_;
+  rate_.tick(monotonic_ns());
   if (out.status != last_status_) {
     if (out.status == TrackerStatus::kTracking) {
       spdlog::info("tracking both legs (partner at x={:.2f} y={:.2f} m)", out.partner_position.x(),
@@ -203,28 +195,42 @@ void LegTrackerNode::step_tracker(std::int64_t mono_ns, std::int64_t wall_ns) no
   }
 }
 
+// The health counters on dtr/health (names relied on by tools, the fault matrix and docs):
+// six per LRF ("<frame>.scans"...), then the tracker's. step_us_*: over the last period.
+#define DTR_LRF_COUNTER(name, field) \
+  HealthCounter<ClientCounters> { name, [](const ClientCounters& c) noexcept { return static_cast<double>(c.field); } }
+const HealthCounter<ClientCounters> LegTrackerNode::kSensorHealth[] = {
+    DTR_LRF_COUNTER(".scans", scans),
+    DTR_LRF_COUNTER(".checksum_errors", checksum_errors),
+    DTR_LRF_COUNTER(".corrupt_lines", corrupt_lines),
+    DTR_LRF_COUNTER(".status_errors", status_errors),
+    DTR_LRF_COUNTER(".reconnects", reconnects),
+    DTR_LRF_COUNTER(".implausible_stamps", implausible_stamps),
+};
+#undef DTR_LRF_COUNTER
+const HealthCounter<LegTrackerNode> LegTrackerNode::kHealthCounters[] = {
+    {"track_losses",
+     [](const LegTrackerNode& n) noexcept { return static_cast<double>(n.tracker_->output().track_losses); }},
+    {"legs_confidence", [](const LegTrackerNode& n) noexcept { return static_cast<double>(n.tracker_->output().confidence); }},
+    {"stale_scans", [](const LegTrackerNode& n) noexcept { return static_cast<double>(n.stale_scans_); }},
+    {"step_us_max", [](const LegTrackerNode& n) noexcept { return n.period_proc_max_us_; }},
+    {"step_us_mean", [](const LegTrackerNode& n) noexcept { return n.period_proc_mean_us_; }},
+    {"odometry",
+     [](const LegTrackerNode& n) noexcept { return n.tracker_->output().odometry == OdometryStatus::kUsed ? 1.0 : 0.0; }},
+};
+
 void LegTrackerNode::update_health(std::int64_t wall_ns) noexcept {
   const LegTrackerOutput& out = tracker_->output();
   const char* problem = nullptr;
   for (Sensor& s : sensors_) {
-    const ClientCounters& c = s.client->counters();
-    health_->set_counter(s.slot_scans, static_cast<double>(c.scans));
-    health_->set_counter(s.slot_checksum, static_cast<double>(c.checksum_errors));
-    health_->set_counter(s.slot_corrupt, static_cast<double>(c.corrupt_lines));
-    health_->set_counter(s.slot_status, static_cast<double>(c.status_errors));
-    health_->set_counter(s.slot_reconnects, static_cast<double>(c.reconnects));
-    health_->set_counter(s.slot_implausible, static_cast<double>(c.implausible_stamps));
+    s.health.publish(*health_, s.client->counters());
     if (s.client->state() != ClientState::kStreaming && s.client->last_error()[0] != 0 && !problem) {
       problem = s.client->last_error();
     }
   }
-  health_->set_counter(slot_losses_, static_cast<double>(out.track_losses));
-  health_->set_counter(slot_confidence_, out.confidence);
-  health_->set_counter(slot_stale_, static_cast<double>(stale_scans_));
   // Current problem: the legs first (what the controller acts on), then a sensor down, then
   // the odometry (the tracker falls back to filtering in the base frame).
   if (out.status != TrackerStatus::kTracking && out.reason[0] != 0) problem = out.reason;
-  health_->set_counter(slot_odometry_, out.odometry == OdometryStatus::kUsed ? 1.0 : 0.0);
   if (!problem && out.odometry != OdometryStatus::kUsed && out.odometry != OdometryStatus::kDisabled) {
     std::snprintf(odometry_problem_, sizeof odometry_problem_,
                   "no odometry (dtr/joints/state %s): legs filtered in the base frame",
@@ -235,16 +241,15 @@ void LegTrackerNode::update_health(std::int64_t wall_ns) noexcept {
   }
   health_->set_last_error(problem ? problem : "");
   const std::int64_t now = monotonic_ns();
-  const double period = static_cast<double>(now - period_start_ns_) * 1e-9;
-  if (period >= config_.health_period_s) {
-    health_->set_loop_rate(static_cast<double>(steps_in_period_) / period);
-    health_->set_counter(slot_proc_max_, proc_max_us_);
-    health_->set_counter(slot_proc_mean_, proc_n_ ? proc_sum_us_ / static_cast<double>(proc_n_) : 0.0);
-    steps_in_period_ = 0;
-    period_start_ns_ = now;
+  if (rate_.window_elapsed_s(now) >= config_.health_period_s) {
+    rate_.close_window(now);
+    health_->set_loop_rate(rate_.hz());
+    period_proc_max_us_ = proc_max_us_;
+    period_proc_mean_us_ = proc_n_ ? proc_sum_us_ / static_cast<double>(proc_n_) : 0.0;
     proc_max_us_ = proc_sum_us_ = 0.0;
     proc_n_ = 0;
   }
+  health_counters_.publish(*health_, *this);
   health_->maybe_publish(wall_ns);
 }
 

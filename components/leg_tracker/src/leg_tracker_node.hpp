@@ -8,8 +8,10 @@
 
 #include "dtr/common/cli.hpp"
 #include "dtr/common/dds.hpp"
+#include "dtr/common/health_counters.hpp"
 #include "dtr/common/health_reporter.hpp"
 #include "dtr/common/lifecycle.hpp"
+#include "dtr/common/rate_meter.hpp"
 #include "dtr/leg_tracker/leg_tracker.hpp"
 #include "dtr/leg_tracker/node_config.hpp"
 #include "dtr/leg_tracker/scip_client.hpp"
@@ -32,8 +34,7 @@ class LegTrackerNode : public Component {
     DecodedScan pending;
     bool has_pending = false;
     std::int64_t pending_since_ns = 0;  // monotonic
-    std::size_t slot_scans = 0, slot_checksum = 0, slot_corrupt = 0, slot_status = 0, slot_reconnects = 0,
-                slot_implausible = 0;
+    HealthCounters<ClientCounters> health;  // "<frame>.scans"...
     ClientState last_state = ClientState::kIdle;
     std::uint64_t last_error_seq = 0;
   };
@@ -58,19 +59,19 @@ class LegTrackerNode : public Component {
   Eigen::Matrix3d wheels_to_base_ = Eigen::Matrix3d::Zero();
   BaseTwist twist_;
   bool have_twist_ = false;
-  std::size_t slot_odometry_ = 0;
   char odometry_problem_[160] = {0};
   std::unique_ptr<HealthReporter> health_;
   std::vector<Sensor> sensors_;
   msg::LegTracks legs_msg_;
   msg::LaserScan scan_msg_;
   std::vector<ScanInput> inputs_;
-  std::size_t slot_losses_ = 0, slot_confidence_ = 0, slot_stale_ = 0, slot_proc_max_ = 0,
-              slot_proc_mean_ = 0;
+  static const HealthCounter<ClientCounters> kSensorHealth[6];
+  static const HealthCounter<LegTrackerNode> kHealthCounters[6];
+  HealthCounters<LegTrackerNode> health_counters_;
   std::int64_t last_step_mono_ns_ = 0;
-  std::uint64_t steps_in_period_ = 0;
-  std::int64_t period_start_ns_ = 0;
+  RateMeter rate_;  // steps per second, over each health period
   double proc_max_us_ = 0.0, proc_sum_us_ = 0.0;
+  double period_proc_max_us_ = 0.0, period_proc_mean_us_ = 0.0;  // of the last health period
   std::uint64_t proc_n_ = 0;
   std::uint64_t stale_scans_ = 0;
   TrackerStatus last_status_ = TrackerStatus::kSearching;

@@ -12,6 +12,7 @@
 #include "dtr/common/identity.hpp"
 #include "dtr/common/config.hpp"
 #include "dtr/common/dds.hpp"
+#include "dtr/common/health_counters.hpp"
 #include "dtr/common/health_reporter.hpp"
 #include "dtr/common/log.hpp"
 #include "dtr/common/periodic_loop.hpp"
@@ -171,11 +172,17 @@ class SimNode final : public Component {
     figure_reader_ = participant_->make_reader<msg::FigureEvent>(topics::kFigureEvent);
     health_ = std::make_unique<HealthReporter>(*participant_, identity::kSim, 1.0 / cfg_.physics.step_s,
                                                cfg_.health_period_s);
-    c_steps_ = health_->add_counter("steps");
-    c_overruns_ = health_->add_counter("overruns");
-    c_figures_ = health_->add_counter("figures");
-    c_device_errors_ = health_->add_counter("device_errors");
-    c_sim_time_ = health_->add_counter("sim_time_s");
+    // The health counters on dtr/health (names relied on by tools and docs).
+    using C = HealthCounter<SimNode>;
+    static const C kHealthCounters[] = {
+        {"steps", [](const SimNode& n) noexcept { return static_cast<double>(n.health_steps_); }},
+        {"overruns", [](const SimNode& n) noexcept { return static_cast<double>(n.health_overruns_); }},
+        {"figures", [](const SimNode& n) noexcept { return static_cast<double>(n.world_->partner().figure_count()); }},
+        {"device_errors", [](const SimNode& n) noexcept { return static_cast<double>(n.health_device_errors_); }},
+        {"sim_time_s", [](const SimNode& n) noexcept { return static_cast<double>(n.world_->time()); }},
+    };
+    health_counters_ = HealthCounters<SimNode>(kHealthCounters);
+    health_counters_.register_on(*health_);
 
     const std::uint64_t seed = cfg_.physics.seed;
     if (cfg_.ft_enabled && !o_.no_ft) devices_.push_back(make_ft_device(cfg_));
@@ -243,11 +250,10 @@ class SimNode final : public Component {
       }
       std::uint64_t device_errors = 0;
       for (const auto& d : devices_) device_errors += d->errors();
-      health_->set_counter(c_steps_, static_cast<double>(k));
-      health_->set_counter(c_overruns_, static_cast<double>(overruns));
-      health_->set_counter(c_figures_, static_cast<double>(world_->partner().figure_count()));
-      health_->set_counter(c_device_errors_, static_cast<double>(device_errors));
-      health_->set_counter(c_sim_time_, world_->time());
+      health_steps_ = k;
+      health_overruns_ = overruns;
+      health_device_errors_ = device_errors;
+      health_counters_.publish(*health_, *this);
       const double elapsed = static_cast<double>(now - start_ns) * 1e-9;
       health_->set_loop_rate(elapsed > 0.0 ? static_cast<double>(k) / elapsed : 0.0);
       health_->maybe_publish(wall_time_ns());
@@ -332,7 +338,8 @@ class SimNode final : public Component {
   Writer<msg::SimGroundTruth> truth_writer_;
   Reader<msg::FigureEvent> figure_reader_;
   std::unique_ptr<HealthReporter> health_;
-  std::size_t c_steps_ = 0, c_overruns_ = 0, c_figures_ = 0, c_device_errors_ = 0, c_sim_time_ = 0;
+  HealthCounters<SimNode> health_counters_;
+  std::uint64_t health_steps_ = 0, health_overruns_ = 0, health_device_errors_ = 0;  // of the run loop
   std::vector<std::unique_ptr<EmulatedDevice>> devices_;
   msg::SimGroundTruth truth_{};
   std::int64_t start_wall_ns_ = 0;

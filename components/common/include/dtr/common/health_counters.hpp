@@ -32,15 +32,16 @@ class HealthCounters {
   template <std::size_t N>
   explicit HealthCounters(const HealthCounter<Source> (&table)[N]) noexcept : table_(table), size_(N) {}
 
-  // Registers every name, in the table's order. Throws what the reporter throws (past its
-  // counter cap), or std::logic_error when the slots it returns are not consecutive.
+  // Registers every name (after `prefix`: one table for each of several sensors), in the
+  // table's order. Throws what the reporter throws (past its counter cap), or
+  // std::logic_error when the slots it returns are not consecutive.
   template <typename Reporter>
-  void register_on(Reporter& reporter) {
+  void register_on(Reporter& reporter, const std::string& prefix = {}) {
     for (std::size_t i = 0; i < size_; ++i) {
-      const std::size_t slot = reporter.add_counter(table_[i].name);
+      const std::size_t slot = reporter.add_counter(prefix + table_[i].name);
       if (i == 0) first_ = slot;
       if (slot != first_ + i) {
-        throw std::logic_error(std::string("health counter '") + table_[i].name +
+        throw std::logic_error("health counter '" + prefix + table_[i].name +
                                "': registered between other counters of its table");
       }
     }
