@@ -183,7 +183,7 @@ void LegTrackerNode::step_tracker(std::int64_t mono_ns, std::int64_t wall_ns) no
   legs_msg_.partner_velocity({out.partner_velocity.x(), out.partner_velocity.y()});
   legs_msg_.confidence(out.confidence);
   if (const char* e = legs_writer_.write(legs_msg_)) spdlog::warn("dtr/legs not written: {}", e);
-  rate_.tick(monotonic_ns());
+  rate_.tick(mono_ns);
   if (out.status != last_status_) {
     if (out.status == TrackerStatus::kTracking) {
       spdlog::info("tracking both legs (partner at x={:.2f} y={:.2f} m)", out.partner_position.x(),
