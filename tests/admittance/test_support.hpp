@@ -56,7 +56,7 @@ class RobotSim {
       pos_[i] += vel_[i] * dt;
     }
     const Axes twist = kin_.from_drives(vel_);
-    pose_ = Odometry::integrate(pose_, twist[0], twist[1], twist[2], dt);
+    pose_ = Se2Integrator::integrate(pose_, twist[0], twist[1], twist[2], dt);
   }
   // Fresh joint state at t.
   void fill(JointInput& j, std::int64_t t) const {

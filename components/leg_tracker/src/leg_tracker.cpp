@@ -86,7 +86,7 @@ void LegTracker::reset() noexcept {
   out_ = LegTrackerOutput{};
   loss_reason_[0] = 0;
   odom_ok_ = false;
-  base_x_ = base_y_ = base_yaw_ = 0.0;
+  base_.reset();
   base_time_ns_ = 0;
   twist_ = BaseTwist{};
   for (int s = 0; s < 2; ++s) {
@@ -113,26 +113,12 @@ void LegTracker::advance_base(std::int64_t time_ns) noexcept {
   const double dt = std::min(static_cast<double>(time_ns - base_time_ns_) * kNs,
                              config_.tracking.max_dt_s);
   base_time_ns_ = time_ns;
-  // Exact SE(2) exponential of the twist held over dt (as the admittance's odometry).
-  const double th = twist_.wz * dt;
-  double dx, dy;
-  if (std::abs(th) < 1e-9) {
-    dx = twist_.vx * dt;
-    dy = twist_.vy * dt;
-  } else {
-    const double sn = std::sin(th), cs = std::cos(th);
-    dx = (twist_.vx * sn + twist_.vy * (cs - 1.0)) / twist_.wz;
-    dy = (twist_.vx * (1.0 - cs) + twist_.vy * sn) / twist_.wz;
-  }
-  const double c = std::cos(base_yaw_), sy = std::sin(base_yaw_);
-  base_x_ += c * dx - sy * dy;
-  base_y_ += sy * dx + c * dy;
-  base_yaw_ += th;
+  base_.advance(twist_.vx, twist_.vy, twist_.wz, dt);
 }
 
 Eigen::Vector2d LegTracker::to_world(const Eigen::Vector2d& p) const noexcept {
-  const double c = std::cos(base_yaw_), sy = std::sin(base_yaw_);
-  return {base_x_ + c * p.x() - sy * p.y(), base_y_ + sy * p.x() + c * p.y()};
+  const std::array<double, 2> w = base_.to_world(p.x(), p.y());
+  return {w[0], w[1]};
 }
 
 void LegTracker::update_world(Track& t, const Eigen::Vector2d& z, double sigma) noexcept {
@@ -144,7 +130,7 @@ void LegTracker::update_world(Track& t, const Eigen::Vector2d& z, double sigma) 
     const Eigen::Vector2d vb = config_.tracking.velocity_jerk_sigma > 0.0 ? t.ca.velocity() : t.kf.velocity();
     const Eigen::Vector2d ab = config_.tracking.velocity_jerk_sigma > 0.0 ? t.ca.acceleration()
                                                                           : Eigen::Vector2d::Zero();
-    const Eigen::Rotation2Dd R(base_yaw_);
+    const Eigen::Rotation2Dd R(base_.heading());
     const Eigen::Vector2d vrel = vb + Eigen::Vector2d(twist_.vx - twist_.wz * pb.y(),
                                                       twist_.vy + twist_.wz * pb.x());
     LegImm::State x;
@@ -248,9 +234,9 @@ void LegTracker::chain_world_start(int side) noexcept {
 
 // The base pose and twist at the node's time (to publish it back in the base frame).
 void LegTracker::set_base(ChainNode& n) const noexcept {
-  n.base_x = base_x_;
-  n.base_y = base_y_;
-  n.base_yaw = base_yaw_;
+  n.base_x = base_.x();
+  n.base_y = base_.y();
+  n.base_yaw = base_.heading();
   n.vx = twist_.vx;
   n.vy = twist_.vy;
   n.wz = twist_.wz;
@@ -815,8 +801,8 @@ void LegTracker::fill_output(std::int64_t time_ns) noexcept {
     e.velocity = config_.tracking.velocity_jerk_sigma > 0.0 ? t.ca.velocity() : t.kf.velocity();
     if (odom_ok_ && t.world_ok && t.world_updates >= config_.odometry.warmup_updates) {
       // Back into the base frame: r_b = R^T (p_w - b), v_b = R^T v_w - v_base - w x r_b.
-      const Eigen::Rotation2Dd Rt(-base_yaw_);
-      const Eigen::Vector2d rb = Rt * (t.world.position() - Eigen::Vector2d(base_x_, base_y_));
+      const Eigen::Rotation2Dd Rt(-base_.heading());
+      const Eigen::Vector2d rb = Rt * (t.world.position() - Eigen::Vector2d(base_.x(), base_.y()));
       e.position = rb;
       e.velocity = Rt * t.world.velocity() -
                    Eigen::Vector2d(twist_.vx - twist_.wz * rb.y(), twist_.vy + twist_.wz * rb.x());

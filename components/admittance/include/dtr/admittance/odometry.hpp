@@ -1,12 +1,14 @@
 #pragma once
 // Odometry from the joint states: the base pose (x, y, phi) in the frame of its first
 // sample, integrated from wheel position increments (wheels_to_base, exact SE(2)
-// exponential of the constant twist over each increment), and the joint positions q1..q4.
+// exponential of the constant twist over each increment: dtr::Se2Integrator), and the
+// joint positions q1..q4.
 // noexcept, allocation-free.
 #include <array>
 
 #include "dtr/admittance/axes.hpp"
 #include "dtr/admittance/motion_kinematics.hpp"
+#include "dtr/common/se2_integrator.hpp"
 
 namespace dtr::admittance {
 
@@ -16,9 +18,6 @@ class Odometry {
   void reset() noexcept { started_ = false; pose_ = {0.0, 0.0, 0.0}; }
   // Drive positions (wheel angles rad, q1 m, q2..q4 rad) in joint order.
   void update(const Axes& drive_position) noexcept;
-  // Integrates a base twist [vx, vy, wz] held for dt (also used by simulations in tests).
-  static std::array<double, 3> integrate(const std::array<double, 3>& pose, double vx, double vy,
-                                         double wz, double dt) noexcept;
   // [x, y, phi] (m, m, rad; phi unwrapped).
   const std::array<double, 3>& pose() const noexcept { return pose_; }
   bool started() const noexcept { return started_; }

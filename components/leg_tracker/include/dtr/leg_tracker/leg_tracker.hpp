@@ -43,6 +43,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "dtr/common/se2_integrator.hpp"
 #include "dtr/leg_tracker/leg_detector.hpp"
 #include "dtr/leg_tracker/leg_kalman.hpp"
 #include "dtr/leg_tracker/leg_smoother.hpp"
@@ -218,7 +219,7 @@ class LegTracker {
   char loss_reason_[128] = {0};
   // Odometry: the base's pose in the odometry frame at base_time_ns_, and the twist in use.
   bool odom_ok_ = false;
-  double base_x_ = 0.0, base_y_ = 0.0, base_yaw_ = 0.0;
+  Se2Integrator base_;
   std::int64_t base_time_ns_ = 0;
   BaseTwist twist_;
   LegImmParams imm_;
