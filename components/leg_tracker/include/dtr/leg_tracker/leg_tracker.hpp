@@ -38,93 +38,32 @@
 // detection up to the newest scan (the CA chain in the base frame, or each LegImm model's
 // chain in the odometry frame with Kim's smoothed model probabilities). filtered_output() is
 // the newest step's output as with lag 0.
+//
+// The class composes the jobs: LegAssociation (3, 6: track-to-detection matching),
+// BaseOdometry (the base's pose in the odometry frame, dtr::Se2Integrator) and
+// FixedLagPublisher (the smoother's chains and what is published when); it runs the filters
+// and the per-leg state machine (4, 5, 7).
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
-#include "dtr/common/se2_integrator.hpp"
+#include "dtr/leg_tracker/base_odometry.hpp"
+#include "dtr/leg_tracker/fixed_lag_publisher.hpp"
+#include "dtr/leg_tracker/leg_association.hpp"
 #include "dtr/leg_tracker/leg_detector.hpp"
 #include "dtr/leg_tracker/leg_kalman.hpp"
-#include "dtr/leg_tracker/leg_smoother.hpp"
 #include "dtr/leg_tracker/leg_tracker_config.hpp"
+#include "dtr/leg_tracker/leg_tracker_output.hpp"
 #include "dtr/leg_tracker/mount_pose.hpp"
 #include "dtr/leg_tracker/scan_input.hpp"
 #include "dtr/leg_tracker/scan_projector.hpp"
 
 namespace dtr::leg_tracker {
 
-enum class LegState : std::uint8_t {
-  kLost,      // no track
-  kTracked,   // updated from a detection this step
-  kGuided,    // updated from a guided fit this step
-  kOccluded,  // predicted: hidden behind something
-  kMissing,   // predicted: not seen although in view, or out of view
-};
-const char* leg_state_name(LegState s) noexcept;
-
-enum class TrackerStatus : std::uint8_t {
-  kSearching,  // no partner yet / after a loss
-  kTracking,   // both legs seen this step
-  kPredicting, // at least one leg predicted through an occlusion
-  kDegraded,   // one leg lost
-};
-const char* tracker_status_name(TrackerStatus s) noexcept;
-
-// The base's motion from its odometry (the three omni wheels' speeds through
-// RobotModel::wheels_to_base()): its twist in the base frame at `stamp_ns`.
-struct BaseTwist {
-  std::int64_t stamp_ns = 0;  // when the wheel speeds were measured (host time base)
-  double vx = 0.0, vy = 0.0;  // m/s, base frame
-  double wz = 0.0;            // rad/s
-};
-
-enum class OdometryStatus : std::uint8_t {
-  kDisabled,  // odometry.enabled false
-  kMissing,   // no twist given
-  kStale,     // older than odometry.max_age_s (or from the future by more)
-  kInvalid,   // not finite
-  kUsed,      // the legs are filtered in the odometry frame
-};
-const char* odometry_status_name(OdometryStatus s) noexcept;
-
-struct LegEstimate {
-  Eigen::Vector2d position{0.0, 0.0};  // base frame, m
-  Eigen::Vector2d velocity{0.0, 0.0};  // m/s (relative to the robot)
-  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  // position, m^2
-  double confidence = 0.0;             // 0..1
-  double unseen_s = 0.0;               // since the last detection
-  LegState state = LegState::kLost;
-  bool visible() const noexcept { return state == LegState::kTracked || state == LegState::kGuided; }
-  bool active() const noexcept { return state != LegState::kLost; }
-};
-
-struct LegTrackerOutput {
-  std::int64_t stamp_ns = 0;
-  LegEstimate left, right;
-  Eigen::Vector2d partner_position{0.0, 0.0};
-  Eigen::Vector2d partner_velocity{0.0, 0.0};
-  double confidence = 0.0;
-  TrackerStatus status = TrackerStatus::kSearching;
-  // Whether this step's twist was used (kUsed: the velocities are from the world-frame
-  // filters, else from the base-frame ones) and why not.
-  OdometryStatus odometry = OdometryStatus::kMissing;
-  // Why confidence is low (a leg lost, no scans...); empty while both legs are tracked.
-  char reason[128] = {0};
-  // This step
-  std::uint32_t scans_used = 0;
-  std::uint32_t scans_stale = 0;  // older than max_scan_age_s
-  std::uint32_t points = 0;
-  std::uint32_t segments = 0;
-  std::uint32_t candidates = 0;
-  // Since construction
-  std::uint64_t track_losses = 0;  // legs dropped
-  std::uint64_t acquisitions = 0;  // legs (re)started
-};
-
 class LegTracker {
  public:
-  static constexpr std::size_t kMaxCandidates = 64;
+  static constexpr std::size_t kMaxCandidates = LegAssociation::kMaxCandidates;
   static constexpr std::size_t kMaxSegments = 512;
 
   // `mounts[i]` is the pose of the sensor ScanInput::sensor == i; `max_points_per_scan`
@@ -142,7 +81,7 @@ class LegTracker {
                                const BaseTwist* odometry = nullptr) noexcept;
 
   // The published output (smoother.lag_s before the newest step; the newest with lag 0).
-  const LegTrackerOutput& output() const noexcept { return pub_; }
+  const LegTrackerOutput& output() const noexcept { return publisher_.output(); }
   // The filters' output at the newest step (= output() with lag 0).
   const LegTrackerOutput& filtered_output() const noexcept { return out_; }
   const LegTrackerConfig& config() const noexcept { return config_; }
@@ -165,9 +104,26 @@ class LegTracker {
     int world_updates = 0;
   };
   enum Side { kLeft = 0, kRight = 1 };
+  // The usable scans of a step in the order they saw the partner, and when.
+  static constexpr std::size_t kMaxScans = 16;
+  struct ScanOrder {
+    std::array<std::size_t, kMaxScans> index{};
+    std::array<std::int64_t, kMaxScans> when{};
+    std::size_t n = 0;
+  };
 
-  // Candidates of one scan appended to candidates_ (points to points_); returns false when
-  // the scan gives no points.
+  // step(), in order: the twist checked and the base pose's integration (re)started; the
+  // scans ordered; each scan processed (predict, detect, associate, update, guided fit);
+  // each leg's state after the step (seen, or predicted through and maybe dropped); new
+  // tracks; the output.
+  void begin_odometry(std::int64_t time_ns, const BaseTwist* odometry) noexcept;
+  void order_scans(std::int64_t time_ns, const ScanInput* scans, std::size_t count,
+                   ScanOrder& order) noexcept;
+  void process_scan(const ScanInput& scan, std::int64_t when_ns, std::int64_t time_ns) noexcept;
+  void guided_fit(int side, std::size_t first_point) noexcept;
+  void update_unseen(std::int64_t time_ns, double dt, const ScanInput* scans,
+                     std::size_t count) noexcept;
+  // Candidates of one scan appended to candidates_ (points to points_).
   void detect(const ScanInput& scan) noexcept;
   void predict_to(std::int64_t time_ns) noexcept;
   std::int64_t scan_time(const ScanInput& scan) const noexcept;
@@ -177,29 +133,18 @@ class LegTracker {
   void acquire(std::int64_t time_ns) noexcept;
   void start_track(Side side, const LegCandidate& c, std::int64_t time_ns) noexcept;
   void fill_output(std::int64_t time_ns) noexcept;
-  // Odometry: the twist of this step checked; the base pose integrated to `time_ns`.
-  OdometryStatus check_odometry(std::int64_t time_ns, const BaseTwist* odometry) const noexcept;
-  void advance_base(std::int64_t time_ns) noexcept;
   // A detection (base frame) into the leg's world filter (started from the base-frame CA
   // filter when not running).
   void update_world(Track& t, const Eigen::Vector2d& z, double sigma) noexcept;
-  Eigen::Vector2d to_world(const Eigen::Vector2d& p) const noexcept;
-  void set_reason(char* buf, const char* fmt, ...) noexcept __attribute__((format(printf, 3, 4)));
-  // Fixed-lag smoother: the chains recorded as the filters run, and the published output.
-  void chain_ca_start(int side) noexcept;
-  void chain_ca_predict(int side, double dt, double decay) noexcept;
-  void chain_ca_update(int side) noexcept;
-  void chain_world_start(int side) noexcept;
-  void chain_world_predict(int side, double dt, double decay) noexcept;
-  void set_base(ChainNode& n) const noexcept;
-  void chain_world_update(int side) noexcept;
-  void publish() noexcept;
-  void smooth_leg(int side, LegEstimate& e) const noexcept;
 
   LegTrackerConfig config_;
   Polygon area_;
   ScanProjector projector_;
   LegDetector detector_;
+  LegAssociation association_;
+  BaseOdometry odometry_;
+  LegImmParams imm_;
+  FixedLagPublisher publisher_;
   std::vector<ScanPoint> points_;
   std::size_t n_points_ = 0;
   std::array<Segment, kMaxSegments> segments_{};
@@ -217,19 +162,6 @@ class LegTracker {
   std::array<bool, 2> detected_{};
   LegTrackerOutput out_;
   char loss_reason_[128] = {0};
-  // Odometry: the base's pose in the odometry frame at base_time_ns_, and the twist in use.
-  bool odom_ok_ = false;
-  Se2Integrator base_;
-  std::int64_t base_time_ns_ = 0;
-  BaseTwist twist_;
-  LegImmParams imm_;
-  // Fixed-lag smoother (lag_ns_ > 0): per leg the base-frame CA chain and the odometry-frame
-  // IMM chain; the last steps' outputs (a ring); the published output.
-  std::int64_t lag_ns_ = 0;
-  std::array<SmootherChain, 2> ca_chain_, world_chain_;
-  std::vector<LegTrackerOutput> steps_;
-  std::size_t steps_head_ = 0, steps_size_ = 0;
-  LegTrackerOutput pub_;
 };
 
 }  // namespace dtr::leg_tracker
