@@ -4,6 +4,7 @@ dtr_add_library(leg_tracker_core
   SOURCES src/polygon.cpp src/leg_kalman.cpp src/circle_fit.cpp src/scan_projector.cpp
           src/leg_detector.cpp src/leg_smoother.cpp src/leg_association.cpp src/base_odometry.cpp
           src/fixed_lag_publisher.cpp src/leg_tracker.cpp src/leg_tracker_config.cpp
+          src/scan_pairing.cpp src/urdf_mount.cpp
           src/node_config.cpp src/timestamp_mapper.cpp
   PUBLIC_DEPS dtr::common Eigen3::Eigen)
 

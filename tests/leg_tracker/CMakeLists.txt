@@ -1,6 +1,6 @@
 # Tests of components/leg_tracker (core, driver, executable) and components/sim_lrf.
 set(_unit geometry leg_detector leg_tracker timestamp_mapper config leg_association base_odometry
-  fixed_lag_publisher)
+  fixed_lag_publisher scan_pairing urdf_mount)
 # TIMEOUT 600: leg_tracker_leg_tracker takes a few seconds, but ~170 s under ASan + UBSan
 # (Debug) next to another test on 2 cores.
 foreach(name IN LISTS _unit)

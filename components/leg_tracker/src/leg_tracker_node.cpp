@@ -12,6 +12,7 @@
 #include "dtr/common/log.hpp"
 #include "dtr/common/periodic_loop.hpp"
 #include "dtr/common/robot_model.hpp"
+#include "dtr/leg_tracker/urdf_mount.hpp"
 
 namespace dtr::leg_tracker {
 namespace {
@@ -49,27 +50,7 @@ void LegTrackerNode::configure() {
     validate(config_, options_.config + " with --lrf");
   }
   const RobotModel model = RobotModel::load(resolve_config_file(config_.robot_urdf));
-  for (const LrfEndpoint& e : config_.lrfs) {
-    const auto id = model.frame_id(e.frame);
-    if (!id) {
-      std::string known;
-      for (const auto& f : model.frame_names()) {
-        if (f.find("lrf") != std::string::npos) known += (known.empty() ? "" : ", ") + f;
-      }
-      throw ConfigError("LRF '" + e.frame + "' is not a frame of " + model.source() +
-                        " (LRF frames there: " + known + ")");
-    }
-    if (!model.is_fixed_to_base(*id)) {
-      throw ConfigError("LRF frame '" + e.frame + "' is not rigidly fixed to base_link");
-    }
-    const Eigen::Isometry3d T = model.frame_in_base(*id, JointPositions{});
-    if (T.linear()(2, 2) < std::cos(2.0 * kPi / 180.0)) {
-      throw ConfigError("LRF frame '" + e.frame +
-                        "' is tilted by more than 2 deg: the tracker needs level scan planes");
-    }
-    mounts_.push_back({T.translation().x(), T.translation().y(),
-                       std::atan2(T.linear()(1, 0), T.linear()(0, 0))});
-  }
+  for (const LrfEndpoint& e : config_.lrfs) mounts_.push_back(mount_from_model(model, e.frame));
   tracker_ = std::make_unique<LegTracker>(config_.tracker, mounts_, DecodedScan::kMaxSteps);
   // Odometry: the base twist from the three wheels' speeds, with the robot model's omni-base
   // kinematics (the same matrix the admittance's MotionKinematics uses).
@@ -82,6 +63,8 @@ void LegTrackerNode::configure() {
   health_ = std::make_unique<HealthReporter>(*participant_, identity::kLegTracker, config_.rate_hz,
                                              config_.health_period_s);
   sensors_.resize(config_.lrfs.size());
+  pairing_ = std::make_unique<ScanPairing>(sensors_.size(), config_.pairing_timeout_s, config_.rate_hz);
+  streaming_.assign(sensors_.size(), 0);
   for (std::size_t i = 0; i < sensors_.size(); ++i) {
     const std::string n = short_name(config_.lrfs[i].frame);
     Sensor& s = sensors_[i];
@@ -113,7 +96,8 @@ void LegTrackerNode::activate() {
     sensors_[i].client = std::make_unique<ScipClient>(config_.lrfs[i], config_.driver);
   }
   health_->set_state(msg::LC_ACTIVE);
-  last_step_mono_ns_ = period_start_ns_ = monotonic_ns();
+  period_start_ns_ = monotonic_ns();
+  pairing_->start(period_start_ns_);
 }
 
 void LegTrackerNode::publish_scan(const Sensor& s, const DecodedScan& scan) noexcept {
@@ -133,22 +117,17 @@ void LegTrackerNode::publish_scan(const Sensor& s, const DecodedScan& scan) noex
 
 void LegTrackerNode::read_joint_state() noexcept {
   if (joints_r_.take_latest(joint_msg_) == 0) return;
-  const Eigen::Vector3d w(joint_msg_.velocity()[kWheel1], joint_msg_.velocity()[kWheel2],
-                          joint_msg_.velocity()[kWheel3]);
-  const Eigen::Vector3d v = wheels_to_base_ * w;  // NaN in, NaN out: the core refuses it
-  twist_.stamp_ns = joint_msg_.header().stamp_ns();
-  twist_.vx = v.x();
-  twist_.vy = v.y();
-  twist_.wz = v.z();
+  twist_ = base_twist_from_wheels(wheels_to_base_, joint_msg_.velocity()[kWheel1],
+                                  joint_msg_.velocity()[kWheel2], joint_msg_.velocity()[kWheel3],
+                                  joint_msg_.header().stamp_ns());
   have_twist_ = true;
 }
 
 void LegTrackerNode::step_tracker(std::int64_t mono_ns, std::int64_t wall_ns) noexcept {
   inputs_.clear();  // capacity reserved: no allocation
-  std::int64_t time_ns = 0;
   for (std::size_t i = 0; i < sensors_.size(); ++i) {
     Sensor& s = sensors_[i];
-    if (!s.has_pending) continue;
+    if (!pairing_->pending(i)) continue;
     const DecodedScan& d = s.pending;
     ScanInput in;
     in.sensor = i;
@@ -161,9 +140,8 @@ void LegTrackerNode::step_tracker(std::int64_t mono_ns, std::int64_t wall_ns) no
     in.ranges = d.ranges.data();
     in.count = d.count;
     inputs_.push_back(in);
-    time_ns = std::max(time_ns, scan_mid_time_ns(in));
   }
-  if (inputs_.empty()) time_ns = wall_ns;
+  const std::int64_t time_ns = ScanPairing::step_time(inputs_.data(), inputs_.size(), wall_ns);
   const std::int64_t t0 = monotonic_ns();
   read_joint_state();
   const LegTrackerOutput& out =
@@ -173,8 +151,7 @@ void LegTrackerNode::step_tracker(std::int64_t mono_ns, std::int64_t wall_ns) no
   proc_sum_us_ += us;
   ++proc_n_;
   stale_scans_ += out.scans_stale;
-  for (Sensor& s : sensors_) s.has_pending = false;
-  last_step_mono_ns_ = mono_ns;
+  pairing_->stepped(mono_ns);
 
   auto fill = [](msg::LegTrack& t, const LegEstimate& e) {
     t.position({e.position.x(), e.position.y()});
@@ -249,8 +226,6 @@ void LegTrackerNode::update_health(std::int64_t wall_ns) noexcept {
 }
 
 int LegTrackerNode::run() {
-  const auto pairing_ns = static_cast<std::int64_t>(config_.pairing_timeout_s * 1e9);
-  const auto idle_step_ns = static_cast<std::int64_t>(1.5e9 / config_.rate_hz);
   std::vector<pollfd> fds(sensors_.size());
   std::vector<int> index(sensors_.size());
   while (!StopSignal::requested()) {
@@ -260,14 +235,13 @@ int LegTrackerNode::run() {
     for (std::size_t i = 0; i < sensors_.size(); ++i) {
       ScipClient& c = *sensors_[i].client;
       wake = std::min(wake, c.next_deadline_ns());
-      if (sensors_[i].has_pending) wake = std::min(wake, sensors_[i].pending_since_ns + pairing_ns);
       if (c.fd() >= 0 && c.events() != 0) {
         fds[n] = {c.fd(), c.events(), 0};
         index[n] = static_cast<int>(i);
         ++n;
       }
     }
-    wake = std::min(wake, last_step_mono_ns_ + idle_step_ns);
+    wake = std::min(wake, pairing_->deadline());
     const int timeout_ms = static_cast<int>(std::clamp<std::int64_t>((wake - mono) / 1000000 + 1, 0, 10));
     ::poll(fds.data(), n, timeout_ms);
     mono = monotonic_ns();
@@ -281,8 +255,7 @@ int LegTrackerNode::run() {
       s.client->service(rev, mono, wall);
       if (const DecodedScan* d = s.client->take_scan()) {
         s.pending = *d;
-        if (!s.has_pending) s.pending_since_ns = mono;
-        s.has_pending = true;
+        pairing_->on_scan(i, mono);
         publish_scan(s, s.pending);
       }
       if (s.client->state() != s.last_state) {
@@ -300,19 +273,10 @@ int LegTrackerNode::run() {
     }
     // Step when every streaming sensor delivered, when the first pending scan waited the
     // pairing timeout, or (no scans at all) at the scan rate so the estimate keeps flowing.
-    bool any = false, all = true;
-    std::int64_t oldest = mono;
-    for (const Sensor& s : sensors_) {
-      if (s.has_pending) {
-        any = true;
-        oldest = std::min(oldest, s.pending_since_ns);
-      } else if (s.client->state() == ClientState::kStreaming) {
-        all = false;
-      }
+    for (std::size_t i = 0; i < sensors_.size(); ++i) {
+      streaming_[i] = sensors_[i].client->state() == ClientState::kStreaming ? 1 : 0;
     }
-    if ((any && (all || mono - oldest >= pairing_ns)) || (!any && mono - last_step_mono_ns_ >= idle_step_ns)) {
-      step_tracker(mono, wall);
-    }
+    if (pairing_->due(mono, streaming_.data())) step_tracker(mono, wall);
     update_health(wall);
   }
   return 0;

@@ -12,6 +12,7 @@
 #include "dtr/common/lifecycle.hpp"
 #include "dtr/leg_tracker/leg_tracker.hpp"
 #include "dtr/leg_tracker/node_config.hpp"
+#include "dtr/leg_tracker/scan_pairing.hpp"
 #include "dtr/leg_tracker/scip_client.hpp"
 
 namespace dtr::leg_tracker {
@@ -29,9 +30,7 @@ class LegTrackerNode : public Component {
  private:
   struct Sensor {
     std::unique_ptr<ScipClient> client;
-    DecodedScan pending;
-    bool has_pending = false;
-    std::int64_t pending_since_ns = 0;  // monotonic
+    DecodedScan pending;  // the newest scan since the last step (pairing_ says whether)
     std::size_t slot_scans = 0, slot_checksum = 0, slot_corrupt = 0, slot_status = 0, slot_reconnects = 0,
                 slot_implausible = 0;
     ClientState last_state = ClientState::kIdle;
@@ -62,12 +61,13 @@ class LegTrackerNode : public Component {
   char odometry_problem_[160] = {0};
   std::unique_ptr<HealthReporter> health_;
   std::vector<Sensor> sensors_;
+  std::unique_ptr<ScanPairing> pairing_;
+  std::vector<std::uint8_t> streaming_;  // per sensor, for pairing_->due()
   msg::LegTracks legs_msg_;
   msg::LaserScan scan_msg_;
   std::vector<ScanInput> inputs_;
   std::size_t slot_losses_ = 0, slot_confidence_ = 0, slot_stale_ = 0, slot_proc_max_ = 0,
               slot_proc_mean_ = 0;
-  std::int64_t last_step_mono_ns_ = 0;
   std::uint64_t steps_in_period_ = 0;
   std::int64_t period_start_ns_ = 0;
   double proc_max_us_ = 0.0, proc_sum_us_ = 0.0;
