@@ -704,5 +704,60 @@ TEST_F(BrokenUrdf, DegenerateWheelLayout) {
   EXPECT_THAT(msg, HasSubstr("singular"));
 }
 
+// Each URDF check of RobotModel::build names the joint, link or field it refuses.
+constexpr const char* kWheelCollision =
+    "<collision>\n      <origin xyz=\"0 0 0\" rpy=\"0 1.5707963267948966 0\"/>\n      "
+    "<geometry><cylinder radius=\"0.10\" length=\"0.05\"/>";
+
+TEST_F(BrokenUrdf, FtSensorJointNotFixed) {
+  const std::string moving = refusal(edit(urdf_, "<joint name=\"ft_sensor_joint\"",
+                                          "type=\"fixed\"", "type=\"floating\""));
+  EXPECT_THAT(moving, HasSubstr("joint 'ft_sensor_joint' must be fixed, is floating"));
+}
+
+TEST_F(BrokenUrdf, FrameNameTooLongForTheDdsTypes) {
+  const std::string name(32, 'x');
+  std::string xml = edit(urdf_, "<link name=\"head_link\">", "head_link", name);
+  xml = edit(xml, "<joint name=\"head_joint\"", "<child link=\"head_link\"/>",
+             "<child link=\"" + name + "\"/>");
+  const std::string msg = refusal(xml);
+  EXPECT_THAT(msg, HasSubstr("link '" + name + "': name longer than 31 characters"));
+}
+
+TEST_F(BrokenUrdf, ZeroJointAxis) {
+  const std::string msg = refusal(
+      edit(urdf_, "<joint name=\"q2_joint\"", "<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 0 0\"/>"));
+  EXPECT_THAT(msg, HasSubstr("joint 'q2_joint': axis must be a finite non-zero vector"));
+}
+
+TEST_F(BrokenUrdf, WheelAxisNotHorizontal) {
+  const std::string msg = refusal(
+      edit(urdf_, "<joint name=\"wheel_1_joint\"", "<axis xyz=\"-1 0 0\"/>", "<axis xyz=\"0 0 1\"/>"));
+  EXPECT_THAT(msg, HasSubstr("joint 'wheel_1_joint': wheel axis must be horizontal"));
+}
+
+TEST_F(BrokenUrdf, WheelWithoutACollisionCylinder) {
+  const std::string msg =
+      refusal(edit(urdf_, "<link name=\"wheel_1_link\">", kWheelCollision,
+                   "<collision><origin xyz=\"0 0 0\" rpy=\"0 1.5707963267948966 0\"/>"
+                   "<geometry><box size=\"0.1 0.1 0.1\"/>"));
+  EXPECT_THAT(msg, HasSubstr("link 'wheel_1_link': a wheel needs a <collision> cylinder"));
+}
+
+TEST_F(BrokenUrdf, WheelCylinderAcrossItsJointAxis) {
+  const std::string msg = refusal(
+      edit(urdf_, "<link name=\"wheel_1_link\">", kWheelCollision,
+           "<collision><origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>"
+           "<geometry><cylinder radius=\"0.10\" length=\"0.05\"/>"));
+  EXPECT_THAT(msg,
+              HasSubstr("link 'wheel_1_link': the collision cylinder's axis is not the joint axis"));
+}
+
+TEST_F(BrokenUrdf, WheelAtTheBaseCentre) {
+  const std::string msg = refusal(edit(urdf_, "<joint name=\"wheel_1_joint\"",
+                                       "<origin xyz=\"0.25 0 0.10\"", "<origin xyz=\"0 0 0.10\""));
+  EXPECT_THAT(msg, HasSubstr("joint 'wheel_1_joint': the wheel is at the base centre"));
+}
+
 }  // namespace
 }  // namespace dtr

@@ -135,6 +135,209 @@ Eigen::Isometry3d nan_isometry() noexcept {
   return t;
 }
 
+// ---- URDF checks: each throws a RobotModelError "SOURCE: ..." naming the joint, link or
+// field at fault.
+
+RobotModelError fail(const std::string& source, const std::string& what) {
+  return RobotModelError(source + ": " + what);
+}
+
+// The root link is base_link (the mobile base).
+urdf::LinkConstSharedPtr check_root(const urdf::ModelInterface& model, const std::string& source) {
+  const urdf::LinkConstSharedPtr root = model.getRoot();
+  if (!root) throw fail(source, "the URDF has no root link");
+  if (root->name != "base_link") {
+    throw fail(source, "the root link must be 'base_link' (the mobile base), is '" + root->name + "'");
+  }
+  return root;
+}
+
+// The 7 actuated joints exist with their types (wheels continuous, q1 prismatic, q2..q4
+// revolute).
+void check_actuated_joints(const urdf::ModelInterface& model, const std::string& source) {
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const urdf::JointConstSharedPtr joint = model.getJoint(kJointNames[j]);
+    if (!joint) throw fail(source, std::string("required joint '") + kJointNames[j] + "' is missing");
+    const int expected = j < kQ1 ? urdf::Joint::CONTINUOUS
+                         : j == kQ1 ? urdf::Joint::PRISMATIC
+                                    : urdf::Joint::REVOLUTE;
+    if (joint->type != expected) {
+      throw fail(source, std::string("joint '") + kJointNames[j] + "' must be " +
+                             type_name(expected) + ", is " + type_name(joint->type));
+    }
+  }
+}
+
+// ft_sensor_joint is fixed, its child ft_sensor_link.
+void check_ft_sensor_joint(const urdf::ModelInterface& model, const std::string& source) {
+  const urdf::JointConstSharedPtr ft = model.getJoint(kFtSensorJoint);
+  if (!ft) throw fail(source, std::string("required joint '") + kFtSensorJoint + "' is missing");
+  if (ft->type != urdf::Joint::FIXED) {
+    throw fail(source, std::string("joint '") + kFtSensorJoint + "' must be fixed, is " +
+                           type_name(ft->type));
+  }
+  if (ft->child_link_name != kFtSensorFrame) {
+    throw fail(source, std::string("joint '") + kFtSensorJoint + "' must have child link '" +
+                           kFtSensorFrame + "', has '" + ft->child_link_name + "'");
+  }
+}
+
+// The contact frames and the LRF frames exist, each attached by a fixed joint.
+void check_fixed_frames(const urdf::ModelInterface& model, const std::string& source) {
+  std::vector<std::string> fixed_frames(kContactFrames.begin(), kContactFrames.end());
+  fixed_frames.insert(fixed_frames.end(), kLrfFrames.begin(), kLrfFrames.end());
+  for (const std::string& name : fixed_frames) {
+    const urdf::LinkConstSharedPtr link = model.getLink(name);
+    if (!link) throw fail(source, "required frame (link) '" + name + "' is missing");
+    if (!link->parent_joint || link->parent_joint->type != urdf::Joint::FIXED) {
+      throw fail(source, "frame '" + name + "' must be attached by a fixed joint" +
+                             (link->parent_joint ? ", joint '" + link->parent_joint->name +
+                                                       "' is " + type_name(link->parent_joint->type)
+                                                 : std::string()));
+    }
+  }
+}
+
+std::vector<urdf::LinkConstSharedPtr> links_parents_first(const urdf::LinkConstSharedPtr& root) {
+  std::vector<urdf::LinkConstSharedPtr> order{root};
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    for (const auto& child : order[i]->child_links) order.push_back(child);
+  }
+  return order;
+}
+
+// A link's name fits the frame_id of the DDS types.
+void check_frame_name(const urdf::Link& link, const std::string& where, const std::string& source) {
+  if (link.name.size() > kMaxFrameNameLength) {
+    throw fail(source, where + ": name longer than " + std::to_string(kMaxFrameNameLength) +
+                           " characters (the frame_id of the DDS types)");
+  }
+}
+
+struct LinkInertia {
+  double mass;
+  Eigen::Vector3d com;      // in the link frame
+  Eigen::Matrix3d inertia;  // about the centre of mass, axes of the link frame
+};
+
+// <inertial>: required, positive finite mass, finite, positive definite, triangle inequality.
+LinkInertia check_inertial(const urdf::Link& link, const std::string& where,
+                           const std::string& source) {
+  if (!link.inertial) throw fail(source, where + ": has no <inertial> (every link needs one)");
+  const urdf::Inertial& in = *link.inertial;
+  if (!std::isfinite(in.mass) || in.mass <= 0.0) {
+    throw fail(source, where + ": mass " + num(in.mass) + " must be positive and finite" +
+                           (in.mass == 0.0 ? " (missing or unreadable <mass value>?)" : ""));
+  }
+  if (!finite3(in.ixx, in.iyy, in.izz) || !finite3(in.ixy, in.ixz, in.iyz)) {
+    throw fail(source, where + ": inertia has non-finite numbers");
+  }
+  const Eigen::Isometry3d inertial_origin = to_isometry(in.origin, where + " <inertial>");
+  Eigen::Matrix3d inertia;
+  inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(inertia);
+  const Eigen::Vector3d pm = eig.eigenvalues();  // ascending
+  if (!(pm(0) > 0.0)) {
+    throw fail(source, where + ": inertia is not positive definite (principal moments " +
+                           num(pm(0)) + ", " + num(pm(1)) + ", " + num(pm(2)) + ")");
+  }
+  if (pm(0) + pm(1) < pm(2) * (1.0 - 1e-9)) {
+    throw fail(source, where + ": inertia violates the triangle inequality (principal moments " +
+                           num(pm(0)) + " + " + num(pm(1)) + " < " + num(pm(2)) + ")");
+  }
+  LinkInertia out;
+  out.mass = in.mass;
+  out.com = inertial_origin.translation();
+  out.inertia = inertial_origin.linear() * inertia * inertial_origin.linear().transpose();
+  return out;
+}
+
+// A joint that moves is one of the 7 actuated joints; returns its JointIndex.
+std::size_t check_moving_joint(const urdf::Joint& joint, const std::string& jwhere,
+                               const std::string& source) {
+  const auto named = std::find(kJointNames.begin(), kJointNames.end(), joint.name);
+  if (joint.type == urdf::Joint::FLOATING || joint.type == urdf::Joint::PLANAR ||
+      joint.type == urdf::Joint::UNKNOWN || named == kJointNames.end()) {
+    throw fail(source, jwhere + ": " + type_name(joint.type) +
+                           " joint is not one of the 7 actuated joints (wheel_1..3_joint, "
+                           "q1..q4_joint); other joints must be fixed");
+  }
+  return static_cast<std::size_t>(named - kJointNames.begin());
+}
+
+// <axis>: finite, non-zero; returns it normalised.
+Eigen::Vector3d check_joint_axis(const urdf::Joint& joint, const std::string& jwhere,
+                                 const std::string& source) {
+  const Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
+  if (!axis.allFinite() || axis.norm() < 1e-9) {
+    throw fail(source, jwhere + ": axis must be a finite non-zero vector");
+  }
+  return axis.normalized();
+}
+
+// <limit>: present; lower < upper, finite (not for a continuous joint); velocity and effort
+// positive and finite. The acceleration limit comes from robot_limits.yaml.
+JointLimits check_joint_limits(const urdf::Joint& joint, const std::string& jwhere,
+                               const std::string& source) {
+  if (!joint.limits) throw fail(source, jwhere + ": has no <limit> (position, velocity, effort)");
+  const urdf::JointLimits& l = *joint.limits;
+  JointLimits out{};
+  out.continuous = joint.type == urdf::Joint::CONTINUOUS;
+  if (out.continuous) {
+    out.lower = -std::numeric_limits<double>::infinity();
+    out.upper = std::numeric_limits<double>::infinity();
+  } else {
+    if (!std::isfinite(l.lower) || !std::isfinite(l.upper)) {
+      throw fail(source, jwhere + ": limit lower/upper must be finite");
+    }
+    if (l.lower > l.upper) {
+      throw fail(source, jwhere + ": limit lower (" + num(l.lower) + ") > upper (" +
+                             num(l.upper) + ")");
+    }
+    if (l.lower == l.upper) {
+      throw fail(source, jwhere + ": limit lower == upper (" + num(l.lower) +
+                             "): no range of motion (missing lower/upper attributes?)");
+    }
+    out.lower = l.lower;
+    out.upper = l.upper;
+  }
+  if (!std::isfinite(l.velocity) || l.velocity <= 0.0) {
+    throw fail(source, jwhere + ": limit velocity " + num(l.velocity) +
+                           " must be positive and finite");
+  }
+  if (!std::isfinite(l.effort) || l.effort <= 0.0) {
+    throw fail(source, jwhere + ": limit effort " + num(l.effort) + " must be positive and finite");
+  }
+  out.max_velocity = l.velocity;
+  out.max_effort = l.effort;
+  return out;
+}
+
+struct WheelCylinder {
+  double radius;
+  Eigen::Vector3d axis;  // in the wheel's link frame
+};
+
+// A wheel's link has a <collision> cylinder with a positive radius (the wheel radius).
+WheelCylinder check_wheel_cylinder(const urdf::Link& link, const std::string& source) {
+  std::shared_ptr<const urdf::Cylinder> cyl;
+  Eigen::Vector3d cyl_axis = Eigen::Vector3d::UnitZ();
+  if (link.collision && link.collision->geometry) {
+    cyl = std::dynamic_pointer_cast<const urdf::Cylinder>(link.collision->geometry);
+    if (cyl) {
+      cyl_axis = to_isometry(link.collision->origin, "link '" + link.name + "' <collision>")
+                     .linear() *
+                 Eigen::Vector3d::UnitZ();
+    }
+  }
+  if (!cyl || !std::isfinite(cyl->radius) || cyl->radius <= 0.0) {
+    throw fail(source, "link '" + link.name +
+                           "': a wheel needs a <collision> cylinder with a positive radius (the "
+                           "wheel radius)");
+  }
+  return {cyl->radius, cyl_axis};
+}
+
 }  // namespace
 
 // ------------------------------------------------------------------------------ loading
@@ -170,170 +373,19 @@ RobotModel RobotModel::from_string(const std::string& xml, const std::string& so
 RobotModel RobotModel::build(const std::string& xml, const std::string& source,
                              const std::string& limits_yaml, const std::string& limits_source) {
   const urdf::ModelInterfaceSharedPtr model = parse_urdf(xml, source);
-  auto fail = [&source](const std::string& what) -> RobotModelError {
-    return RobotModelError(source + ": " + what);
-  };
-
   RobotModel rm;
   rm.source_ = source;
   rm.robot_name_ = model->getName();
 
   // ---- required elements and joint types
-  const urdf::LinkConstSharedPtr root = model->getRoot();
-  if (!root) throw fail("the URDF has no root link");
-  if (root->name != "base_link") {
-    throw fail("the root link must be 'base_link' (the mobile base), is '" + root->name + "'");
-  }
-  for (std::size_t j = 0; j < kJointCount; ++j) {
-    const urdf::JointConstSharedPtr joint = model->getJoint(kJointNames[j]);
-    if (!joint) throw fail(std::string("required joint '") + kJointNames[j] + "' is missing");
-    const int expected = j < kQ1 ? urdf::Joint::CONTINUOUS
-                         : j == kQ1 ? urdf::Joint::PRISMATIC
-                                    : urdf::Joint::REVOLUTE;
-    if (joint->type != expected) {
-      throw fail(std::string("joint '") + kJointNames[j] + "' must be " + type_name(expected) +
-                 ", is " + type_name(joint->type));
-    }
-  }
-  {
-    const urdf::JointConstSharedPtr ft = model->getJoint(kFtSensorJoint);
-    if (!ft) throw fail(std::string("required joint '") + kFtSensorJoint + "' is missing");
-    if (ft->type != urdf::Joint::FIXED) {
-      throw fail(std::string("joint '") + kFtSensorJoint + "' must be fixed, is " +
-                 type_name(ft->type));
-    }
-    if (ft->child_link_name != kFtSensorFrame) {
-      throw fail(std::string("joint '") + kFtSensorJoint + "' must have child link '" +
-                 kFtSensorFrame + "', has '" + ft->child_link_name + "'");
-    }
-  }
-  std::vector<std::string> fixed_frames(kContactFrames.begin(), kContactFrames.end());
-  fixed_frames.insert(fixed_frames.end(), kLrfFrames.begin(), kLrfFrames.end());
-  for (const std::string& name : fixed_frames) {
-    const urdf::LinkConstSharedPtr link = model->getLink(name);
-    if (!link) throw fail("required frame (link) '" + name + "' is missing");
-    if (!link->parent_joint || link->parent_joint->type != urdf::Joint::FIXED) {
-      throw fail("frame '" + name + "' must be attached by a fixed joint" +
-                 (link->parent_joint ? ", joint '" + link->parent_joint->name + "' is " +
-                                           type_name(link->parent_joint->type)
-                                     : std::string()));
-    }
-  }
+  const urdf::LinkConstSharedPtr root = check_root(*model, source);
+  check_actuated_joints(*model, source);
+  check_ft_sensor_joint(*model, source);
+  check_fixed_frames(*model, source);
 
   // ---- the tree, parents first, with per-link and per-joint checks
-  std::vector<urdf::LinkConstSharedPtr> order{root};
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    for (const auto& child : order[i]->child_links) order.push_back(child);
-  }
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    const urdf::Link& link = *order[i];
-    const std::string where = "link '" + link.name + "'";
-    if (link.name.size() > kMaxFrameNameLength) {
-      throw fail(where + ": name longer than " + std::to_string(kMaxFrameNameLength) +
-                 " characters (the frame_id of the DDS types)");
-    }
-    Frame f;
-    f.name = link.name;
-    f.parent = 0;
-    f.origin = Eigen::Isometry3d::Identity();
-    f.joint = -1;
-    f.prismatic = false;
-    f.axis = Eigen::Vector3d::UnitZ();
-    f.moved_by = 0;
-
-    // Inertial: required, positive mass, finite, positive definite, triangle inequality.
-    if (!link.inertial) throw fail(where + ": has no <inertial> (every link needs one)");
-    const urdf::Inertial& in = *link.inertial;
-    if (!std::isfinite(in.mass) || in.mass <= 0.0) {
-      throw fail(where + ": mass " + num(in.mass) + " must be positive and finite" +
-                 (in.mass == 0.0 ? " (missing or unreadable <mass value>?)" : ""));
-    }
-    if (!finite3(in.ixx, in.iyy, in.izz) || !finite3(in.ixy, in.ixz, in.iyz)) {
-      throw fail(where + ": inertia has non-finite numbers");
-    }
-    const Eigen::Isometry3d inertial_origin = to_isometry(in.origin, where + " <inertial>");
-    Eigen::Matrix3d inertia;
-    inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(inertia);
-    const Eigen::Vector3d pm = eig.eigenvalues();  // ascending
-    if (!(pm(0) > 0.0)) {
-      throw fail(where + ": inertia is not positive definite (principal moments " + num(pm(0)) +
-                 ", " + num(pm(1)) + ", " + num(pm(2)) + ")");
-    }
-    if (pm(0) + pm(1) < pm(2) * (1.0 - 1e-9)) {
-      throw fail(where + ": inertia violates the triangle inequality (principal moments " +
-                 num(pm(0)) + " + " + num(pm(1)) + " < " + num(pm(2)) + ")");
-    }
-    f.mass = in.mass;
-    f.com = inertial_origin.translation();
-    f.inertia = inertial_origin.linear() * inertia * inertial_origin.linear().transpose();
-
-    if (i > 0) {
-      const urdf::Joint& joint = *link.parent_joint;
-      const std::string jwhere = "joint '" + joint.name + "'";
-      const auto parent_it =
-          std::find_if(rm.frames_.begin(), rm.frames_.end(),
-                       [&](const Frame& p) { return p.name == joint.parent_link_name; });
-      f.parent = static_cast<std::size_t>(parent_it - rm.frames_.begin());
-      f.joint_name = joint.name;
-      f.origin = to_isometry(joint.parent_to_joint_origin_transform, jwhere);
-      f.moved_by = rm.frames_[f.parent].moved_by;
-      if (joint.type != urdf::Joint::FIXED) {
-        const auto named = std::find(kJointNames.begin(), kJointNames.end(), joint.name);
-        if (joint.type == urdf::Joint::FLOATING || joint.type == urdf::Joint::PLANAR ||
-            joint.type == urdf::Joint::UNKNOWN || named == kJointNames.end()) {
-          throw fail(jwhere + ": " + type_name(joint.type) +
-                     " joint is not one of the 7 actuated joints (wheel_1..3_joint, "
-                     "q1..q4_joint); other joints must be fixed");
-        }
-        const std::size_t j = static_cast<std::size_t>(named - kJointNames.begin());
-        f.joint = static_cast<int>(j);
-        f.prismatic = joint.type == urdf::Joint::PRISMATIC;
-        const Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
-        if (!axis.allFinite() || axis.norm() < 1e-9) {
-          throw fail(jwhere + ": axis must be a finite non-zero vector");
-        }
-        f.axis = axis.normalized();
-        f.moved_by = static_cast<std::uint8_t>(f.moved_by | (1u << j));
-
-        // Limits.
-        if (!joint.limits) throw fail(jwhere + ": has no <limit> (position, velocity, effort)");
-        const urdf::JointLimits& l = *joint.limits;
-        JointLimits& out = rm.limits_[j];
-        out.continuous = joint.type == urdf::Joint::CONTINUOUS;
-        if (out.continuous) {
-          out.lower = -std::numeric_limits<double>::infinity();
-          out.upper = std::numeric_limits<double>::infinity();
-        } else {
-          if (!std::isfinite(l.lower) || !std::isfinite(l.upper)) {
-            throw fail(jwhere + ": limit lower/upper must be finite");
-          }
-          if (l.lower > l.upper) {
-            throw fail(jwhere + ": limit lower (" + num(l.lower) + ") > upper (" +
-                       num(l.upper) + ")");
-          }
-          if (l.lower == l.upper) {
-            throw fail(jwhere + ": limit lower == upper (" + num(l.lower) +
-                       "): no range of motion (missing lower/upper attributes?)");
-          }
-          out.lower = l.lower;
-          out.upper = l.upper;
-        }
-        if (!std::isfinite(l.velocity) || l.velocity <= 0.0) {
-          throw fail(jwhere + ": limit velocity " + num(l.velocity) +
-                     " must be positive and finite");
-        }
-        if (!std::isfinite(l.effort) || l.effort <= 0.0) {
-          throw fail(jwhere + ": limit effort " + num(l.effort) + " must be positive and finite");
-        }
-        out.max_velocity = l.velocity;
-        out.max_effort = l.effort;
-        rm.joint_child_[j] = rm.frames_.size();
-      }
-    }
-    rm.frames_.push_back(f);
-    rm.frame_names_.push_back(f.name);
-  }
+  const std::vector<urdf::LinkConstSharedPtr> order = links_parents_first(root);
+  for (std::size_t i = 0; i < order.size(); ++i) rm.add_frame(*order[i], i == 0, source);
   rm.frames_[0].parent = 0;
   for (std::size_t j = 0; j < kJointCount; ++j) rm.joint_names_[j] = kJointNames[j];
 
@@ -343,88 +395,132 @@ RobotModel RobotModel::build(const std::string& xml, const std::string& source,
     rm.axis_in_base_[j] =
         rm.frame_in_base(rm.joint_child_[j], zero).linear() * rm.frames_[rm.joint_child_[j]].axis;
   }
-  const FrameId ft = *rm.frame_id(kFtSensorFrame);
-  for (const char* name : kLrfFrames) {
-    if (!rm.is_fixed_to_base(*rm.frame_id(name))) {
-      throw fail(std::string("frame '") + name +
-                 "' must be fixed to base_link (only fixed joints between them): the LRFs "
-                 "are on the mobile base");
-    }
-  }
-  for (const char* name : kContactFrames) {
-    if (!rm.is_ancestor_or_self(ft, *rm.frame_id(name))) {
-      throw fail(std::string("frame '") + name + "' must be downstream of '" + kFtSensorFrame +
-                 "' (the F/T sensor must measure the contact forces)");
-    }
-  }
-  if (!rm.is_ancestor_or_self(ft, rm.joint_child_[kQ2])) {
-    throw fail(std::string("joint 'q2_joint' must be downstream of '") + kFtSensorFrame +
-               "' (the F/T sensor is below q2)");
-  }
-  for (std::size_t j = kQ1; j < kJointCount; ++j) {
-    const Eigen::Vector3d& a = rm.axis_in_base_[j];
-    if (a.head<2>().norm() > 1e-6) {
-      throw fail("joint '" + rm.joint_names_[j] + "': axis must be vertical (base z), is (" +
-                 num(a.x()) + ", " + num(a.y()) + ", " + num(a.z()) + ") in base_link");
-    }
-  }
+  rm.check_structure(source);
 
   // ---- omni wheels
   for (std::size_t w = 0; w < 3; ++w) {
-    const std::string jwhere = "joint '" + rm.joint_names_[w] + "'";
-    const FrameId wf = rm.joint_child_[w];
-    const Frame& frame = rm.frames_[wf];
-    if (!rm.is_fixed_to_base(frame.parent)) {
-      throw fail(jwhere + ": the wheel must be mounted on base_link (fixed to the base)");
-    }
-    const Eigen::Isometry3d pose = rm.frame_in_base(wf, zero);
-    const Eigen::Vector3d& a = rm.axis_in_base_[w];
-    if (std::abs(a.z()) > 1e-6) throw fail(jwhere + ": wheel axis must be horizontal");
-    const urdf::LinkConstSharedPtr link = model->getLink(frame.name);
-    std::shared_ptr<const urdf::Cylinder> cyl;
-    Eigen::Vector3d cyl_axis = Eigen::Vector3d::UnitZ();
-    if (link->collision && link->collision->geometry) {
-      cyl = std::dynamic_pointer_cast<const urdf::Cylinder>(link->collision->geometry);
-      if (cyl) {
-        cyl_axis = to_isometry(link->collision->origin, "link '" + frame.name + "' <collision>")
-                       .linear() *
-                   Eigen::Vector3d::UnitZ();
-      }
-    }
-    if (!cyl || !std::isfinite(cyl->radius) || cyl->radius <= 0.0) {
-      throw fail("link '" + frame.name +
-                 "': a wheel needs a <collision> cylinder with a positive radius (the wheel "
-                 "radius)");
-    }
-    if (std::abs(cyl_axis.dot(frame.axis)) < 1.0 - 1e-6) {
-      throw fail("link '" + frame.name + "': the collision cylinder's axis is not the joint axis");
-    }
-    const Eigen::Vector2d p = pose.translation().head<2>();
-    WheelGeometry& g = rm.wheels_[w];
-    g.radius = cyl->radius;
-    g.distance = p.norm();
-    if (g.distance < 1e-3) throw fail(jwhere + ": the wheel is at the base centre");
-    g.angle = std::atan2(p.y(), p.x());
-    if (g.angle < 0.0) g.angle += 2.0 * kPi;
-    if (g.angle >= 2.0 * kPi) g.angle = 0.0;
-    g.rolling_direction = a.cross(Eigen::Vector3d::UnitZ()).head<2>().normalized();
-    const Eigen::Vector2d& d = g.rolling_direction;
-    rm.base_to_wheels_.row(static_cast<Eigen::Index>(w))
-        << d.x() / g.radius, d.y() / g.radius, (p.x() * d.y() - p.y() * d.x()) / g.radius;
+    rm.add_wheel(w, *model->getLink(rm.frames_[rm.joint_child_[w]].name), source);
   }
-  {
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(rm.base_to_wheels_);
-    const Eigen::Vector3d s = svd.singularValues();
-    if (!(s(2) > 1e-6 * s(0))) {
-      throw fail("the three wheels cannot produce every base twist (vx, vy, wz): the "
-                 "base-to-wheel matrix is singular; check the wheel joint origins and axes");
-    }
-    rm.wheels_to_base_ = rm.base_to_wheels_.inverse();
-  }
+  rm.check_wheel_kinematics(source);
 
   for (const Frame& f : rm.frames_) rm.total_mass_ += f.mass;
 
   // ---- acceleration limits (robot_limits.yaml)
+  rm.read_acceleration_limits(limits_yaml, limits_source);
+  rm.precompute_fixed_inertia();
+  return rm;
+}
+
+void RobotModel::add_frame(const urdf::Link& link, bool root, const std::string& source) {
+  const std::string where = "link '" + link.name + "'";
+  check_frame_name(link, where, source);
+  Frame f;
+  f.name = link.name;
+  f.parent = 0;
+  f.origin = Eigen::Isometry3d::Identity();
+  f.joint = -1;
+  f.prismatic = false;
+  f.axis = Eigen::Vector3d::UnitZ();
+  f.moved_by = 0;
+  const LinkInertia inertia = check_inertial(link, where, source);
+  f.mass = inertia.mass;
+  f.com = inertia.com;
+  f.inertia = inertia.inertia;
+
+  if (!root) {
+    const urdf::Joint& joint = *link.parent_joint;
+    const std::string jwhere = "joint '" + joint.name + "'";
+    const auto parent_it =
+        std::find_if(frames_.begin(), frames_.end(),
+                     [&](const Frame& p) { return p.name == joint.parent_link_name; });
+    f.parent = static_cast<std::size_t>(parent_it - frames_.begin());
+    f.joint_name = joint.name;
+    f.origin = to_isometry(joint.parent_to_joint_origin_transform, jwhere);
+    f.moved_by = frames_[f.parent].moved_by;
+    if (joint.type != urdf::Joint::FIXED) {
+      const std::size_t j = check_moving_joint(joint, jwhere, source);
+      f.joint = static_cast<int>(j);
+      f.prismatic = joint.type == urdf::Joint::PRISMATIC;
+      f.axis = check_joint_axis(joint, jwhere, source);
+      f.moved_by = static_cast<std::uint8_t>(f.moved_by | (1u << j));
+      limits_[j] = check_joint_limits(joint, jwhere, source);
+      joint_child_[j] = frames_.size();
+    }
+  }
+  frames_.push_back(f);
+  frame_names_.push_back(f.name);
+}
+
+void RobotModel::check_structure(const std::string& source) const {
+  const FrameId ft = *frame_id(kFtSensorFrame);
+  for (const char* name : kLrfFrames) {
+    if (!is_fixed_to_base(*frame_id(name))) {
+      throw fail(source, std::string("frame '") + name +
+                             "' must be fixed to base_link (only fixed joints between them): the "
+                             "LRFs are on the mobile base");
+    }
+  }
+  for (const char* name : kContactFrames) {
+    if (!is_ancestor_or_self(ft, *frame_id(name))) {
+      throw fail(source, std::string("frame '") + name + "' must be downstream of '" +
+                             kFtSensorFrame + "' (the F/T sensor must measure the contact forces)");
+    }
+  }
+  if (!is_ancestor_or_self(ft, joint_child_[kQ2])) {
+    throw fail(source, std::string("joint 'q2_joint' must be downstream of '") + kFtSensorFrame +
+                           "' (the F/T sensor is below q2)");
+  }
+  for (std::size_t j = kQ1; j < kJointCount; ++j) {
+    const Eigen::Vector3d& a = axis_in_base_[j];
+    if (a.head<2>().norm() > 1e-6) {
+      throw fail(source, "joint '" + joint_names_[j] + "': axis must be vertical (base z), is (" +
+                             num(a.x()) + ", " + num(a.y()) + ", " + num(a.z()) + ") in base_link");
+    }
+  }
+}
+
+void RobotModel::add_wheel(std::size_t w, const urdf::Link& link, const std::string& source) {
+  const std::string jwhere = "joint '" + joint_names_[w] + "'";
+  const FrameId wf = joint_child_[w];
+  const Frame& frame = frames_[wf];
+  if (!is_fixed_to_base(frame.parent)) {
+    throw fail(source, jwhere + ": the wheel must be mounted on base_link (fixed to the base)");
+  }
+  const Eigen::Isometry3d pose = frame_in_base(wf, JointPositions{});
+  const Eigen::Vector3d& a = axis_in_base_[w];
+  if (std::abs(a.z()) > 1e-6) throw fail(source, jwhere + ": wheel axis must be horizontal");
+  const WheelCylinder cyl = check_wheel_cylinder(link, source);
+  if (std::abs(cyl.axis.dot(frame.axis)) < 1.0 - 1e-6) {
+    throw fail(source,
+               "link '" + frame.name + "': the collision cylinder's axis is not the joint axis");
+  }
+  const Eigen::Vector2d p = pose.translation().head<2>();
+  WheelGeometry& g = wheels_[w];
+  g.radius = cyl.radius;
+  g.distance = p.norm();
+  if (g.distance < 1e-3) throw fail(source, jwhere + ": the wheel is at the base centre");
+  g.angle = std::atan2(p.y(), p.x());
+  if (g.angle < 0.0) g.angle += 2.0 * kPi;
+  if (g.angle >= 2.0 * kPi) g.angle = 0.0;
+  g.rolling_direction = a.cross(Eigen::Vector3d::UnitZ()).head<2>().normalized();
+  const Eigen::Vector2d& d = g.rolling_direction;
+  base_to_wheels_.row(static_cast<Eigen::Index>(w))
+      << d.x() / g.radius, d.y() / g.radius, (p.x() * d.y() - p.y() * d.x()) / g.radius;
+}
+
+void RobotModel::check_wheel_kinematics(const std::string& source) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(base_to_wheels_);
+  const Eigen::Vector3d s = svd.singularValues();
+  if (!(s(2) > 1e-6 * s(0))) {
+    throw fail(source,
+               "the three wheels cannot produce every base twist (vx, vy, wz): the "
+               "base-to-wheel matrix is singular; check the wheel joint origins and axes");
+  }
+  wheels_to_base_ = base_to_wheels_.inverse();
+}
+
+void RobotModel::read_acceleration_limits(const std::string& limits_yaml,
+                                          const std::string& limits_source) {
   try {
     const ConfigNode cfg = ConfigNode::from_string(limits_yaml, limits_source);
     const ConfigNode acc = cfg.child("max_acceleration");
@@ -432,14 +528,12 @@ RobotModel RobotModel::build(const std::string& xml, const std::string& source,
     for (std::size_t j = 0; j < kJointCount; ++j) {
       const double a = acc.get<double>(kJointNames[j]);
       check.positive(acc.path(kJointNames[j]), a);
-      rm.limits_[j].max_acceleration = a;
+      limits_[j].max_acceleration = a;
     }
     cfg.finish();
   } catch (const ConfigError& e) {
     throw RobotModelError(e.what());
   }
-  rm.precompute_fixed_inertia();
-  return rm;
 }
 
 // ------------------------------------------------------------------------------ frames

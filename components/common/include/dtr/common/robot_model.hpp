@@ -27,6 +27,10 @@
 #include <string_view>
 #include <vector>
 
+namespace urdf {
+class Link;
+}  // namespace urdf
+
 namespace dtr {
 
 class RobotModelError : public std::runtime_error {
@@ -173,6 +177,14 @@ class RobotModel {
   RobotModel() = default;
   static RobotModel build(const std::string& xml, const std::string& source,
                           const std::string& limits_yaml, const std::string& limits_source);
+  // build(), model assembly in order (each step runs its URDF checks, robot_model.cpp): a
+  // link's frame (and its joint), the tree's structure, one omni wheel, the wheels'
+  // kinematics, the acceleration limits.
+  void add_frame(const urdf::Link& link, bool root, const std::string& source);
+  void check_structure(const std::string& source) const;
+  void add_wheel(std::size_t w, const urdf::Link& link, const std::string& source);
+  void check_wheel_kinematics(const std::string& source);
+  void read_acceleration_limits(const std::string& limits_yaml, const std::string& limits_source);
   FrameId require_frame(std::string_view name) const;
   Eigen::Isometry3d local(const Frame& f, const JointPositions& q) const noexcept;
   bool is_ancestor_or_self(FrameId ancestor, FrameId frame) const noexcept;
