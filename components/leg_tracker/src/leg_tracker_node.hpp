@@ -14,6 +14,7 @@
 #include "dtr/common/rate_meter.hpp"
 #include "dtr/leg_tracker/leg_tracker.hpp"
 #include "dtr/leg_tracker/node_config.hpp"
+#include "dtr/leg_tracker/scan_pairing.hpp"
 #include "dtr/leg_tracker/scip_client.hpp"
 
 namespace dtr::leg_tracker {
@@ -31,9 +32,7 @@ class LegTrackerNode : public Component {
  private:
   struct Sensor {
     std::unique_ptr<ScipClient> client;
-    DecodedScan pending;
-    bool has_pending = false;
-    std::int64_t pending_since_ns = 0;  // monotonic
+    DecodedScan pending;  // the newest scan since the last step (pairing_ says whether)
     HealthCounters<ClientCounters> health;  // "<frame>.scans"...
     ClientState last_state = ClientState::kIdle;
     std::uint64_t last_error_seq = 0;
@@ -62,13 +61,14 @@ class LegTrackerNode : public Component {
   char odometry_problem_[160] = {0};
   std::unique_ptr<HealthReporter> health_;
   std::vector<Sensor> sensors_;
+  std::unique_ptr<ScanPairing> pairing_;
+  std::vector<std::uint8_t> streaming_;  // per sensor, for pairing_->due()
   msg::LegTracks legs_msg_;
   msg::LaserScan scan_msg_;
   std::vector<ScanInput> inputs_;
   static const HealthCounter<ClientCounters> kSensorHealth[6];
   static const HealthCounter<LegTrackerNode> kHealthCounters[6];
   HealthCounters<LegTrackerNode> health_counters_;
-  std::int64_t last_step_mono_ns_ = 0;
   RateMeter rate_;  // steps per second, over each health period
   double proc_max_us_ = 0.0, proc_sum_us_ = 0.0;
   double period_proc_max_us_ = 0.0, period_proc_mean_us_ = 0.0;  // of the last health period
