@@ -1,8 +1,12 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   DTR QoS profiles, loopback deployment (simulation, tests, one board).
-  Nothing leaves the machine: the UDP transport is whitelisted to 127.0.0.1 and same-host
-  data goes through shared memory. Discovery: unicast initial peers on 127.0.0.1 (the lo
+  Nothing leaves the machine: the UDP transport is whitelisted to 127.0.0.1. Our typed
+  endpoints (bounded types) exchange their samples through Fast DDS data sharing (shared
+  memory, on by default); the rest (the raw readers of dtr-record and the tools, other
+  vendors, DDS Security) over UDP loopback. No shared-memory transport: Fast DDS 2.9 sends a
+  reader that announces both a shared-memory and a UDP locator every sample over both, i.e.
+  twice (docs/performance.md). Discovery: unicast initial peers on 127.0.0.1 (the lo
   interface has no multicast route by default), enough ports for 32 participants.
   Topic -> profile table: README.md ("Topics") and components/common/include/dtr/common/topics.hpp.
 -->
@@ -19,12 +23,6 @@
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
-      </transport_descriptor>
-      <transport_descriptor>
-        <transport_id>dtr_shm</transport_id>
-        <type>SHM</type>
-        <segment_size>4194304</segment_size>
-        <maxInitialPeersRange>32</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
 
@@ -43,7 +41,6 @@
           </metatrafficUnicastLocatorList>
         </builtin>
         <userTransports>
-          <transport_id>dtr_shm</transport_id>
           <transport_id>dtr_udp_loopback</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>

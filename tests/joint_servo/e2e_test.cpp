@@ -372,11 +372,10 @@ TEST(JointServoEndToEnd, AServoKilledInMotionLeavesEveryDriveQuickStoppedByItsel
   // The test's participant on UDP only: a process SIGKILLed while it holds a lock of the
   // shared-memory transport leaves it locked, and the peer's next send through it threw
   // boost::interprocess "owner died" here now and then.
+  // (loopback.xml is UDP-only since issue 20; the copy keeps this test's premise explicit.)
   std::string qos_text = testing::read_file(kQos);
-  const std::string both = "<transport_id>dtr_shm</transport_id>\n          <transport_id>dtr_udp_loopback</transport_id>";
-  const auto at = qos_text.find(both);
-  ASSERT_NE(at, std::string::npos) << "loopback.xml: the userTransports block changed; update this test";
-  qos_text.replace(at, both.size(), "<transport_id>dtr_udp_loopback</transport_id>");
+  ASSERT_EQ(qos_text.find("<type>SHM</type>"), std::string::npos)
+      << "loopback.xml uses the shared-memory transport again: give this test a UDP-only copy";
   const std::string udp_qos = tag + "_udp.xml";
   std::ofstream(udp_qos) << qos_text;
   Peer peer(domain, udp_qos);

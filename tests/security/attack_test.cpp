@@ -74,14 +74,11 @@ struct World {
     if (sh(script + " " + pki + " --force >" + kTag + "/pki.log 2>&1") != 0) {
       ADD_FAILURE() << "make-pki.sh failed: " << slurp(kTag + "/pki.log");
     }
+    // loopback.xml is UDP-only since issue 20 (no shared-memory transport); the copy keeps
+    // this test's premise explicit.
     std::string x = slurp(std::string(DTR_CONFIG_DIR) + "/qos/loopback.xml");
-    const std::string both =
-        "<transport_id>dtr_shm</transport_id>\n          <transport_id>dtr_udp_loopback</transport_id>";
-    const auto at = x.find(both);
-    if (at == std::string::npos) {
-      ADD_FAILURE() << "loopback.xml: the userTransports block changed; update this test";
-    } else {
-      x.replace(at, both.size(), "<transport_id>dtr_udp_loopback</transport_id>");
+    if (x.find("<type>SHM</type>") != std::string::npos) {
+      ADD_FAILURE() << "loopback.xml uses the shared-memory transport again: give this test a UDP-only copy";
     }
     spit(qos, x);
     // Timeouts that tolerate a loaded machine (as tests/joint_servo/e2e_test.cpp does).
