@@ -73,6 +73,17 @@
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
+    <!-- The same without the requested deadline, for a reader whose deadline misses nobody
+         counts (the writer still offers it): Fast DDS 2.9 re-arms a reader's deadline timer
+         on its event thread for every sample (docs/performance.md). -->
+    <data_reader profile_name="dtr_stream_5ms_nodeadline">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
 
     <!-- Joint state at the servo cycle (250 Hz): 20 ms deadline (5 cycles). -->
     <data_writer profile_name="dtr_stream_20ms">
@@ -96,6 +107,20 @@
       <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
+    <!-- The same without the requested deadline, for a reader whose deadline misses nobody
+         counts (the writer still offers it): Fast DDS 2.9 re-arms a reader's deadline timer
+         on its event thread for every sample (docs/performance.md). -->
+    <data_reader profile_name="dtr_stream_20ms_nodeadline">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <!-- 8, not 1: dtr-admittance applies each sample at the step its stamp says
+           (InputScheduler); a reader holding only the newest would lose one it still
+           needs whenever the controller runs late by a sample period. -->
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
 
     <!-- Leg tracks at 40 Hz: 100 ms deadline. -->
     <data_writer profile_name="dtr_stream_100ms">
@@ -112,6 +137,20 @@
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
+      </qos>
+      <!-- 8, not 1: dtr-admittance applies each sample at the step its stamp says
+           (InputScheduler); a reader holding only the newest would lose one it still
+           needs whenever the controller runs late by a sample period. -->
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+    <!-- The same without the requested deadline, for a reader whose deadline misses nobody
+         counts (the writer still offers it): Fast DDS 2.9 re-arms a reader's deadline timer
+         on its event thread for every sample (docs/performance.md). -->
+    <data_reader profile_name="dtr_stream_100ms_nodeadline">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
       </qos>
       <!-- 8, not 1: dtr-admittance applies each sample at the step its stamp says
            (InputScheduler); a reader holding only the newest would lose one it still

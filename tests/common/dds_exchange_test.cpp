@@ -14,6 +14,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "dds_exchange.hpp"
 
@@ -223,6 +224,36 @@ TEST(DdsValidation, InvalidSamplesAreNotWritten) {
   fill(s, 1);
   s.ranges().resize(1082);
   EXPECT_THAT(ws.write(s), HasSubstr("1081"));
+}
+
+// The *_nodeadline reader profiles: the same QoS as their stream profile without the
+// requested deadline (no Fast DDS deadline timer re-armed per sample); they match the
+// writers, which keep offering theirs.
+TEST(DdsQos, NoDeadlineReaderProfilesDifferOnlyInTheDeadlineAndMatch) {
+  using namespace std::chrono_literals;
+  DdsOptions o;
+  o.domain = test_domain() + 4;
+  o.qos_file = qos_file();
+  Participant p(o);
+  const std::pair<const char*, std::int64_t> streams[] = {
+      {"dtr_stream_5ms", 5000000}, {"dtr_stream_20ms", 20000000}, {"dtr_stream_100ms", 100000000}};
+  for (const auto& [profile, period] : streams) {
+    const std::string topic = std::string("nodeadline_probe/") + profile;
+    auto w = p.make_writer<msg::Wrench>(topic, profile);
+    auto with = p.make_reader<msg::Wrench>(topic, profile);
+    auto without = p.make_reader<msg::Wrench>(topic, std::string(profile) + "_nodeadline");
+    const fdds::DataReaderQos a = with.raw()->get_qos(), b = without.raw()->get_qos();
+    EXPECT_EQ(a.deadline().period.to_ns(), period) << profile;
+    EXPECT_TRUE(b.deadline().period == eprosima::fastrtps::c_TimeInfinite) << profile;
+    EXPECT_EQ(a.reliability().kind, b.reliability().kind) << profile;
+    EXPECT_EQ(a.durability().kind, b.durability().kind) << profile;
+    EXPECT_EQ(a.history().kind, b.history().kind) << profile;
+    EXPECT_EQ(a.history().depth, b.history().depth) << profile;
+    EXPECT_EQ(w.raw()->get_qos().deadline().period.to_ns(), period) << profile;
+    EXPECT_TRUE(without.wait_for_writers(1, 10s)) << profile;
+    EXPECT_TRUE(w.wait_for_readers(2, 10s)) << profile;
+    EXPECT_EQ(w.counters().incompatible_qos.load(), 0u) << profile;
+  }
 }
 
 }  // namespace

@@ -56,9 +56,11 @@ class AdmittanceNode : public Component {
     core_ = std::make_unique<AdmittanceCore>(cfg_, *model_, figures_, lesson_, kName);
 
     participant_ = std::make_unique<Participant>(common_.dds(kName));
-    wrench_r_ = participant_->make_reader<msg::Wrench>(topics::kWrench);
-    joints_r_ = participant_->make_reader<msg::JointState>(topics::kJointState);
-    legs_r_ = participant_->make_reader<msg::LegTracks>(topics::kLegTracks);
+    // Without the readers' DDS deadline (profiles *_nodeadline, docs/performance.md): the
+    // core checks every input's age itself and nobody counts those misses.
+    wrench_r_ = participant_->make_reader<msg::Wrench>(topics::kWrench.name, "dtr_stream_5ms_nodeadline");
+    joints_r_ = participant_->make_reader<msg::JointState>(topics::kJointState.name, "dtr_stream_20ms_nodeadline");
+    legs_r_ = participant_->make_reader<msg::LegTracks>(topics::kLegTracks.name, "dtr_stream_100ms_nodeadline");
     gains_r_ = participant_->make_reader<msg::AdmittanceGains>(topics::kGains);
     stop_r_ = participant_->make_reader<msg::StopRequest>(topics::kStop);
     operator_r_ = participant_->make_reader<msg::StopRequest>(topics::kOperatorStop);

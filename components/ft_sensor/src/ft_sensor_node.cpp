@@ -66,7 +66,8 @@ void FtSensorNode::configure() {
   participant_ = std::make_unique<Participant>(options_.dds(identity::kFtSensor));
   wrench_writer_ = participant_->make_writer<msg::Wrench>(topics::kWrench);
   stop_writer_ = participant_->make_writer<msg::StopRequest>(topics::kStop);
-  joint_reader_ = participant_->make_reader<msg::JointState>(topics::kJointState);
+  joint_reader_ = participant_->make_reader<msg::JointState>(topics::kJointState.name,
+                                                             "dtr_stream_20ms_nodeadline");  // docs/performance.md
   health_.emplace(*participant_, identity::kFtSensor, config_.rate_hz, config_.health_period_s);
   c_records_ = health_->add_counter("records");
   c_rate_ = health_->add_counter("rate_hz");

@@ -78,7 +78,8 @@ void LegTrackerNode::configure() {
   participant_ = std::make_unique<Participant>(options_.dds(identity::kLegTracker));
   legs_writer_ = participant_->make_writer<msg::LegTracks>(topics::kLegTracks);
   scan_writer_ = participant_->make_writer<msg::LaserScan>(topics::kLaserScan);
-  joints_r_ = participant_->make_reader<msg::JointState>(topics::kJointState);
+  joints_r_ = participant_->make_reader<msg::JointState>(topics::kJointState.name,
+                                                         "dtr_stream_20ms_nodeadline");  // docs/performance.md
   health_ = std::make_unique<HealthReporter>(*participant_, identity::kLegTracker, config_.rate_hz,
                                              config_.health_period_s);
   sensors_.resize(config_.lrfs.size());
