@@ -22,7 +22,7 @@ include(dtr)
 option(DTR_BUILD_TESTS "Build the tests" ON)
 option(DTR_BUILD_BENCHMARKS "Build the benchmarks" ON)
 set(DTR_ONLY "" CACHE STRING
-  "Build only these folders of components/ and tests/ (a ;-list, e.g. \"common;interop\"); empty = all")
+  "Build only these folders of components/ and tests/ (a ;-list, e.g. \"scip;canopen\"; common, dds and dds_tools always); empty = all")
 
 
 find_package(fastcdr REQUIRED)
@@ -41,9 +41,9 @@ endif()
 
 add_subdirectory(idl)
 add_subdirectory(components)
-# The end-to-end benchmark of the sensor-to-drive path needs every executable (issue 20).
-if(DTR_BUILD_BENCHMARKS AND TARGET dtr-launch)
-  add_subdirectory(bench/e2e)
+# Every benchmark is added here (bench/CMakeLists.txt lists them), after every component.
+if(DTR_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
 endif()
 if(DTR_BUILD_TESTS)
   add_subdirectory(tests)

@@ -1,17 +1,26 @@
-# tests/NAME/ holds the tests of components/NAME (and the cross-component suites below), in
-# the order of components/CMakeLists.txt; the support library first, version last (it
-# reads the list of every executable). tests/fuzz is the fuzz preset's (top level).
-set(DTR_TEST_DIRS
-  support
-  common canopen scip ft_sensor joint_servo leg_tracker
-  admittance coach face
-  monitor record replay foxglove
-  launch sim
-  interop security                        # across components: Cyclone DDS interop, DDS Security
-  version)
+# tests/NAME/ holds the tests of components/NAME, one folder per component and in the order
+# of components/CMakeLists.txt (the list is read from there: a component without its tests
+# folder is a configuration error). Two folders are not a component's:
+#   support  the test support library (allocation counter, JSON reader), first;
+#   fuzz     the libFuzzer harnesses, a build of their own (preset fuzz, added by the
+#            top-level CMakeLists.txt with DTR_FUZZ; docs/fuzzing.md, scripts/fuzz.sh).
+# Suites that run several executables live with the component whose contract they check:
+# DDS Security, Cyclone DDS interoperability and --version of every executable in tests/dds.
+get_property(DTR_COMPONENTS GLOBAL PROPERTY DTR_COMPONENTS)
+set(DTR_TEST_DIRS support ${DTR_COMPONENTS})
+file(GLOB _test_folders LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir IN LISTS _test_folders)
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir} AND NOT dir IN_LIST DTR_TEST_DIRS
+     AND NOT dir STREQUAL "fuzz")
+    message(FATAL_ERROR "tests/${dir} is not the tests folder of a component of "
+      "components/CMakeLists.txt (nor support or fuzz)")
+  endif()
+endforeach()
 foreach(dir IN LISTS DTR_TEST_DIRS)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    message(FATAL_ERROR "tests/CMakeLists.txt lists '${dir}', which has no CMakeLists.txt")
+    message(FATAL_ERROR "tests/${dir}/CMakeLists.txt is missing: every component of "
+      "components/CMakeLists.txt has its tests folder")
   endif()
   if(DTR_ONLY AND NOT dir STREQUAL "support" AND NOT dir IN_LIST DTR_ONLY)
     continue()

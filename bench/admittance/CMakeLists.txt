@@ -1,5 +1,5 @@
 # Benchmarks of the admittance controller (built when DTR_BUILD_BENCHMARKS is ON; not ctest
-# tests). Added by components/admittance/CMakeLists.txt. See docs/admittance.md.
+# tests). Added by bench/CMakeLists.txt. See docs/admittance.md.
 add_executable(bench_admittance step_bench.cpp)
 _dtr_common_flags(bench_admittance)
 target_link_libraries(bench_admittance PRIVATE dtr::admittance_core dtr::common)

@@ -1,5 +1,5 @@
-# Benchmark of the joint servo (prints figures; not a ctest test). Added by
-# components/joint_servo/CMakeLists.txt when DTR_BUILD_BENCHMARKS is ON.
+# Benchmark of the joint servo (prints figures; not a ctest test). Added by bench/CMakeLists.txt
+# when DTR_BUILD_BENCHMARKS is ON.
 add_executable(bench_joint_servo joint_servo_bench.cpp)
 _dtr_common_flags(bench_joint_servo)
 target_link_libraries(bench_joint_servo PRIVATE dtr::joint_servo_core dtr::sim_drives dtr::canopen

@@ -1,9 +1,6 @@
-# Benchmarks of dtr-record / dtr-replay (they print figures; not tests). Added from
-# components/record/CMakeLists.txt until the top level adds bench/.
-if(TARGET bench_mcap_writer)
-  return()
-endif()
-set(DTR_BENCH_INCLUDES ${PROJECT_SOURCE_DIR}/tests/common ${PROJECT_SOURCE_DIR}/tests/record)
+# Benchmarks of dtr-record / dtr-replay (they print figures; not tests). Added by
+# bench/CMakeLists.txt.
+set(DTR_BENCH_INCLUDES ${PROJECT_SOURCE_DIR}/tests/dds ${PROJECT_SOURCE_DIR}/tests/record)
 
 add_executable(bench_mcap_writer bench_mcap_writer.cpp)
 _dtr_common_flags(bench_mcap_writer)

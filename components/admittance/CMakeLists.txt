@@ -13,14 +13,7 @@ dtr_add_library(admittance_core
 
 dtr_add_executable(admittance
   SOURCES src/main.cpp src/offline_command.cpp src/admittance_node.cpp
-  DEPS dtr::admittance_core dtr::common CLI11::CLI11 spdlog::spdlog)
-
-# Benchmarks (bench/admittance). The top-level CMakeLists.txt has no bench/ folder, so the
-# component adds its own (as components/face does); see docs/admittance.md.
-if(DTR_BUILD_BENCHMARKS AND EXISTS ${PROJECT_SOURCE_DIR}/bench/admittance/CMakeLists.txt
-   AND NOT TARGET bench_admittance)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/bench/admittance ${CMAKE_BINARY_DIR}/bench/admittance)
-endif()
+  DEPS dtr::admittance_core dtr::dds CLI11::CLI11 spdlog::spdlog)
 
 # The step's hot path (what the fast experiment runner spends its time in, issue 19): -O3
 # (no fast-math, so the same IEEE results: the replay goldens are bit for bit).

@@ -22,12 +22,4 @@ dtr_add_library(coach_node
 # The executable; `run` (the DDS shell) is src/coach_run.cpp, declared in src/coach_run.hpp.
 dtr_add_executable(coach
   SOURCES src/main.cpp src/commands.cpp src/coach_run.cpp
-  DEPS dtr::coach_node dtr::coach_store dtr::common CLI11::CLI11)
-
-# Benchmark of the inbox (prints figures; not a test).
-if(DTR_BUILD_BENCHMARKS AND EXISTS ${PROJECT_SOURCE_DIR}/bench/coach/bench_coach_journal.cpp)
-  add_executable(bench_coach_journal ${PROJECT_SOURCE_DIR}/bench/coach/bench_coach_journal.cpp)
-  _dtr_common_flags(bench_coach_journal)
-  target_link_libraries(bench_coach_journal PRIVATE dtr::coach_node)
-  set_target_properties(bench_coach_journal PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
-endif()
+  DEPS dtr::coach_node dtr::coach_store dtr::dds CLI11::CLI11)

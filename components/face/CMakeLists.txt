@@ -12,17 +12,10 @@ target_include_directories(dtr_face_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 dtr_add_executable(face
   SOURCES src/main.cpp src/render_command.cpp src/face_node.cpp src/frame_outputs.cpp
-  DEPS dtr::face_core dtr::common CLI11::CLI11 opencv_highgui opencv_videoio opencv_imgcodecs)
+  DEPS dtr::face_core dtr::dds CLI11::CLI11 opencv_highgui opencv_videoio opencv_imgcodecs)
 target_include_directories(dtr-face SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 if(X11_FOUND)
   target_compile_definitions(dtr-face PRIVATE DTR_FACE_HAVE_X11=1)
   target_include_directories(dtr-face SYSTEM PRIVATE ${X11_INCLUDE_DIR})
   target_link_libraries(dtr-face PRIVATE ${X11_LIBRARIES})
-endif()
-
-# Benchmarks (bench/face). The top-level CMakeLists.txt has no bench/ folder yet, so the
-# face adds its own; see docs/face.md.
-if(DTR_BUILD_BENCHMARKS AND EXISTS ${PROJECT_SOURCE_DIR}/bench/face/CMakeLists.txt
-   AND NOT TARGET face_bench)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/bench/face ${CMAKE_BINARY_DIR}/bench/face)
 endif()

@@ -10,7 +10,7 @@ dtr_add_library(figure_db
 
 dtr_add_executable(figure-db
   SOURCES src/main.cpp
-  DEPS dtr::figure_db dtr::common CLI11::CLI11)
+  DEPS dtr::figure_db dtr::dds CLI11::CLI11)
 
 # Xd'(u) is evaluated at every step of the controller (and of the fast experiment runner,
 # issue 19): -O3, no fast-math (the same results).

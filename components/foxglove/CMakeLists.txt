@@ -13,4 +13,4 @@ dtr_add_library(foxglove_ws
 
 dtr_add_executable(foxglove
   SOURCES src/main.cpp
-  DEPS dtr::foxglove_ws dtr::foxglove_scene dtr::dds_tools dtr::common CLI11::CLI11)
+  DEPS dtr::foxglove_ws dtr::foxglove_scene dtr::dds_tools dtr::dds CLI11::CLI11)

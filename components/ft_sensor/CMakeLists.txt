@@ -20,19 +20,7 @@ dtr_add_library(ft_io
 
 dtr_add_executable(ft-sensor
   SOURCES src/main.cpp src/ft_sensor_node.cpp
-  DEPS dtr::ft_core dtr::ft_io dtr::common CLI11::CLI11)
-
-# Benchmarks (not tests): latency arrival -> published against a bare UDP loop, CPU use.
-if(DTR_BUILD_BENCHMARKS)
-  add_executable(bench_ft_sensor ${PROJECT_SOURCE_DIR}/bench/ft_sensor/ft_sensor_bench.cpp)
-  _dtr_common_flags(bench_ft_sensor)
-  target_link_libraries(bench_ft_sensor PRIVATE dtr::sim_ft dtr::ft_core dtr::ft_io dtr::common)
-  target_compile_definitions(bench_ft_sensor PRIVATE DTR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
-    DTR_CONFIG_DIR="${DTR_CONFIG_DIR}")
-  set_target_properties(bench_ft_sensor PROPERTIES RUNTIME_OUTPUT_DIRECTORY
-    ${CMAKE_BINARY_DIR}/bench)
-  add_dependencies(bench_ft_sensor dtr-ft-sensor)
-endif()
+  DEPS dtr::ft_core dtr::ft_io dtr::dds CLI11::CLI11)
 
 # The filter runs at every sample (and every step of the fast experiment runner, issue 19):
 # -O3, no fast-math (the same results).

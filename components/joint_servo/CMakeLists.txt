@@ -14,11 +14,4 @@ dtr_add_library(joint_servo_core
 # The executable: DDS + transports around the core.
 dtr_add_executable(joint-servo
   SOURCES src/main.cpp src/joint_servo_node.cpp
-  DEPS dtr::joint_servo_core dtr::canopen dtr::common CLI11::CLI11)
-
-# Benchmarks (not ctest tests) live in bench/joint_servo; the top level has no bench/ hook,
-# so the component adds its own.
-if(DTR_BUILD_BENCHMARKS AND EXISTS ${PROJECT_SOURCE_DIR}/bench/joint_servo/CMakeLists.txt
-   AND NOT TARGET bench_joint_servo)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/bench/joint_servo ${CMAKE_BINARY_DIR}/bench/joint_servo)
-endif()
+  DEPS dtr::joint_servo_core dtr::canopen dtr::dds CLI11::CLI11)

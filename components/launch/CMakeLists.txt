@@ -10,9 +10,9 @@ dtr_add_library(launch_core
 find_package(SQLite3 REQUIRED)
 dtr_add_executable(launch
   SOURCES src/main.cpp src/lesson.cpp src/lesson_observer.cpp src/faults.cpp src/pki.cpp src/netns_boards.cpp
-  DEPS dtr::launch_core dtr::common dtr::mcap CLI11::CLI11 SQLite::SQLite3 nlohmann_json::nlohmann_json)
+  DEPS dtr::launch_core dtr::dds dtr::mcap CLI11::CLI11 SQLite::SQLite3 nlohmann_json::nlohmann_json)
 # dtr/tools/sample_header.hpp (header only): the SampleHeader of a recorded CDR payload.
-target_include_directories(dtr-launch PRIVATE ${PROJECT_SOURCE_DIR}/components/monitor/include)
+target_include_directories(dtr-launch PRIVATE ${PROJECT_SOURCE_DIR}/components/dds_tools/include)
 target_compile_definitions(dtr-launch PRIVATE DTR_LAUNCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The robot's systemd units, derived from deploy/robot.yaml (never hand-edited), for the
@@ -35,12 +35,3 @@ add_custom_command(OUTPUT ${_qos_dir}/robot-control.xml
   COMMENT "per-board QoS profiles from deploy/robot.yaml")
 add_custom_target(dtr_network_profiles ALL DEPENDS ${_qos_dir}/robot-control.xml)
 install(DIRECTORY ${_qos_dir}/ DESTINATION /etc/dtr/qos COMPONENT runtime)
-# Benchmark (not a test): one-way latency of a wrench sample, loopback against board to board
-# (scripts/netns-latency.sh; figures in docs/deploy.md).
-if(DTR_BUILD_BENCHMARKS)
-  add_executable(bench_wrench_hop ${PROJECT_SOURCE_DIR}/bench/launch/wrench_hop_bench.cpp)
-  _dtr_common_flags(bench_wrench_hop)
-  target_link_libraries(bench_wrench_hop PRIVATE dtr::common)
-  set_target_properties(bench_wrench_hop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-endif()
-

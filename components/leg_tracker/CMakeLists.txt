@@ -13,9 +13,4 @@ dtr_add_library(leg_tracker_driver
 
 dtr_add_executable(leg-tracker
   SOURCES src/main.cpp src/leg_tracker_node.cpp
-  DEPS dtr::leg_tracker_driver dtr::leg_tracker_core dtr::common CLI11::CLI11)
-
-# Benchmarks (bench/leg_tracker): not ctest tests; built when DTR_BUILD_BENCHMARKS is ON.
-if(DTR_BUILD_BENCHMARKS AND EXISTS ${PROJECT_SOURCE_DIR}/bench/leg_tracker/CMakeLists.txt)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/bench/leg_tracker ${CMAKE_BINARY_DIR}/bench/leg_tracker)
-endif()
+  DEPS dtr::leg_tracker_driver dtr::leg_tracker_core dtr::dds CLI11::CLI11)

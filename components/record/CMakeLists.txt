@@ -6,10 +6,4 @@ dtr_add_library(record_core
 
 dtr_add_executable(record
   SOURCES src/main.cpp
-  DEPS dtr::record_core dtr::foxglove_scene dtr::dds_tools dtr::common CLI11::CLI11)
-
-# Benchmarks (bench/record) until the top level adds bench/.
-if(DTR_BUILD_BENCHMARKS AND EXISTS ${PROJECT_SOURCE_DIR}/bench/record/CMakeLists.txt
-   AND NOT TARGET bench_mcap_writer)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/bench/record ${CMAKE_BINARY_DIR}/bench/record)
-endif()
+  DEPS dtr::record_core dtr::foxglove_scene dtr::dds_tools dtr::dds CLI11::CLI11)

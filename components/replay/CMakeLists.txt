@@ -8,4 +8,4 @@ dtr_add_library(replay_core
 
 dtr_add_executable(replay
   SOURCES src/main.cpp
-  DEPS dtr::replay_core dtr::record_core dtr::dds_tools dtr::common CLI11::CLI11)
+  DEPS dtr::replay_core dtr::record_core dtr::dds_tools dtr::dds CLI11::CLI11)

@@ -5,7 +5,7 @@
 # dtr-sim says so clearly when asked for it.
 set(_sim ${PROJECT_SOURCE_DIR}/components/sim)
 
-set(_sim_dev_deps dtr::sim_core dtr::common)
+set(_sim_dev_deps dtr::sim_core dtr::dds)
 set(_sim_dev_defs "")
 foreach(_dev IN ITEMS ft drives lrf)
   string(TOUPPER ${_dev} _DEV)
@@ -42,7 +42,7 @@ endif()
 
 dtr_add_executable(sim
   SOURCES ${_sim}/src/main.cpp ${_sim}/src/sim_node.cpp ${_sim_exp_sources}
-  DEPS dtr::sim_devices dtr::sim_core dtr::common ${_sim_exp_deps} CLI11::CLI11)
+  DEPS dtr::sim_devices dtr::sim_core dtr::dds ${_sim_exp_deps} CLI11::CLI11)
 target_include_directories(dtr-sim PRIVATE ${_sim}/src ${_sim}/include)
 target_compile_definitions(dtr-sim PRIVATE DTR_SIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(EXISTS ${_sim}/src/experiment_runner.cpp)

@@ -5,4 +5,4 @@ dtr_add_library(sim_drives
 
 dtr_add_executable(sim-drives
   SOURCES src/main.cpp
-  DEPS dtr::sim_drives dtr::canopen dtr::common CLI11::CLI11)
+  DEPS dtr::sim_drives dtr::canopen dtr::dds CLI11::CLI11)

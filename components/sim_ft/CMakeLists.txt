@@ -6,4 +6,4 @@ dtr_add_library(sim_ft
 
 dtr_add_executable(sim-ft
   SOURCES src/main.cpp
-  DEPS dtr::sim_ft dtr::common CLI11::CLI11)
+  DEPS dtr::sim_ft dtr::dds CLI11::CLI11)

@@ -5,4 +5,4 @@ dtr_add_library(sim_lrf
           src/waltz_gait.cpp src/sim_lrf_config.cpp
   PUBLIC_DEPS dtr::scip dtr::common Eigen3::Eigen Threads::Threads)
 
-dtr_add_executable(sim-lrf SOURCES src/main.cpp DEPS dtr::sim_lrf dtr::common CLI11::CLI11)
+dtr_add_executable(sim-lrf SOURCES src/main.cpp DEPS dtr::sim_lrf dtr::dds CLI11::CLI11)

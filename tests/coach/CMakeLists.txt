@@ -24,12 +24,12 @@ dtr_add_test(coach_node SOURCES coach_node_test.cpp DEPS dtr::coach_node dtr::te
   LABELS coach TIMEOUT 60)
 dtr_add_test(coach_input_order SOURCES coach_input_order_test.cpp DEPS dtr::coach_node
   LABELS coach TIMEOUT 60)
-dtr_add_test(coach_run SOURCES coach_run_test.cpp DEPS dtr::coach_store dtr::common
+dtr_add_test(coach_run SOURCES coach_run_test.cpp DEPS dtr::coach_store dtr::dds
   LABELS coach dds TIMEOUT 120)
 add_dependencies(test_coach_run dtr-coach)
 # Issue 15 item 5: `dtr-coach run` killed 0-500 ms after figure ends (>= 20 times), restarted;
 # every figure end stored exactly once, as a practice or a loss with its reason.
-dtr_add_test(coach_kill SOURCES coach_kill_test.cpp DEPS dtr::coach_store dtr::common SQLite::SQLite3
+dtr_add_test(coach_kill SOURCES coach_kill_test.cpp DEPS dtr::coach_store dtr::dds SQLite::SQLite3
   LABELS coach coach_crash dds TIMEOUT 240)
 add_dependencies(test_coach_kill dtr-coach)
 # Fig. 4(b) and Fig. 5: tools/coach/reproduce.sh (dtr-coach CSV, matplotlib PNG, docs/paper-map.md).

@@ -1,4 +1,5 @@
-# One test binary per *_test.cpp file, linked with dtr::common.
+# Tests of components/common (no DDS): one test binary per *_test.cpp file, linked with
+# dtr::common. The DDS layer's tests are in tests/dds.
 file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src IN LISTS _tests)
   get_filename_component(stem ${src} NAME_WE)
@@ -6,16 +7,19 @@ foreach(src IN LISTS _tests)
   dtr_add_test(common_${name} SOURCES ${src} DEPS dtr::common dtr::testing LABELS common)
 endforeach()
 
-# The echo peer of the two-process DDS test (a separate process on purpose).
-add_executable(dds_peer dds_peer.cpp)
-_dtr_common_flags(dds_peer)
-target_link_libraries(dds_peer PRIVATE dtr::common)
-set_target_properties(dds_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-add_dependencies(test_common_dds_exchange dds_peer)
-set_tests_properties(common_dds_exchange PROPERTIES TIMEOUT 240)
-
-# Nothing leaves the machine: the exchange in a namespace with a real link, 0 packets out.
-add_test(NAME common_loopback_only
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/loopback_only_test.sh ${CMAKE_BINARY_DIR}/tests)
-set_tests_properties(common_loopback_only PROPERTIES TIMEOUT 240 LABELS common
-  SKIP_REGULAR_EXPRESSION "^SKIP:")
+# The build graph (issue 17): the test binaries of the DDS-free libraries (a core, a protocol
+# or file library, an emulated device, with dtr::common) load no Fast DDS (ldd), and one
+# that links dtr::dds does (so the check can fail). components/CMakeLists.txt checks the
+# CMake link graph at configuration; this checks the binaries.
+# (Every folder's binaries: not in a DTR_ONLY build.)
+if(NOT DTR_ONLY)
+  set(_pure_tests common_stop_latch common_robot_model scip_encoding canopen_codec mcap_roundtrip
+    admittance_figure_db ft_core joint_servo_config leg_tracker_geometry admittance_law coach_core
+    coach_store face_config record_core launch_core sim_core sim_drives ft_sim sim_lrf)
+  list(TRANSFORM _pure_tests PREPEND "$<TARGET_FILE:test_" OUTPUT_VARIABLE _pure_files)
+  list(TRANSFORM _pure_files APPEND ">")
+  add_test(NAME common_no_dds_link
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/no_dds_link_test.sh ${_pure_files}
+            --links-dds $<TARGET_FILE:test_common_dds_exchange>)
+  set_tests_properties(common_no_dds_link PROPERTIES TIMEOUT 60 LABELS common)
+endif()

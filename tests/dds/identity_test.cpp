@@ -145,7 +145,7 @@ TEST(SecurityIdentity, TheLessonsObserverUsesTheLessonsSecurityFolder) {
 // The topic table: constant name (kWrench) -> topic name, read from topics.hpp.
 std::map<std::string, std::string> topic_table() {
   std::map<std::string, std::string> t;
-  const std::string text = slurp(kSrc + "/components/common/include/dtr/common/topics.hpp");
+  const std::string text = slurp(kSrc + "/components/dds/include/dtr/common/topics.hpp");
   const std::regex re(R"(TopicSpec\s+(k\w+)\s*\{\s*\"([^\"]+)\")");
   for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it) {
     t[(*it)[1]] = (*it)[2];
@@ -155,7 +155,7 @@ std::map<std::string, std::string> topic_table() {
 
 // The topics a folder's code creates writers for: make_writer<...>(topics::kX),
 // create_raw_writer(topics::kX.name, ...) (the tools), and
-// dtr/health where it uses HealthReporter (whose writer lives in dtr::common).
+// dtr/health where it uses HealthReporter (whose writer lives in dtr::dds).
 std::set<std::string> written_topics(const std::string& folder, const std::map<std::string, std::string>& table) {
   std::set<std::string> out;
   const std::regex writer(R"((?:make_writer<[^>]*>|create_raw_writer)\(\s*topics::(k\w+))");

@@ -1,6 +1,6 @@
 // dtr-foxglove against Foxglove's own client library and decoder (tests/foxglove/client.mjs:
 // @foxglove/ws-protocol + @foxglove/omgidl-serialization), with live samples from the test
-// publisher (tests/common/dds_samples.hpp): every topic of the topic table advertised as
+// publisher (tests/dds/dds_samples.hpp): every topic of the topic table advertised as
 // omgidl/cdr, decoded to the published values; the Foxglove schema channels of the 3D
 // picture decoded; DDS readers only while a client subscribes; nothing after unsubscribe;
 // the server's time. And the same Foxglove channels in an MCAP written by dtr-record,

@@ -31,14 +31,14 @@ set(_idl_text ${CMAKE_CURRENT_BINARY_DIR}/dtr_idl_text.cpp)
 add_custom_command(
   OUTPUT ${_idl_text}
   COMMAND ${CMAKE_COMMAND} -DIN=${PROJECT_SOURCE_DIR}/idl/dtr.idl -DOUT=${_idl_text} -DNAME=dtr_idl_text
-          -P ${_c}/monitor/cmake/embed_text.cmake
-  DEPENDS ${PROJECT_SOURCE_DIR}/idl/dtr.idl ${_c}/monitor/cmake/embed_text.cmake
+          -P ${_c}/dds_tools/cmake/embed_text.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/idl/dtr.idl ${_c}/dds_tools/cmake/embed_text.cmake
   VERBATIM)
-set(_idl_sources ${_c}/monitor/src/idl_model.cpp ${_c}/monitor/src/cdr_decoder.cpp
-                 ${_c}/monitor/src/value.cpp)
-dtr_add_fuzzer(idl SOURCES ${_idl_sources} INCLUDE ${_c}/monitor/include DEPS nlohmann_json::nlohmann_json)
-dtr_add_fuzzer(cdr SOURCES ${_idl_sources} ${_idl_text} INCLUDE ${_c}/monitor/include
-               DEPS dtr::common nlohmann_json::nlohmann_json)
+set(_idl_sources ${_c}/dds_tools/src/idl_model.cpp ${_c}/dds_tools/src/cdr_decoder.cpp
+                 ${_c}/dds_tools/src/value.cpp)
+dtr_add_fuzzer(idl SOURCES ${_idl_sources} INCLUDE ${_c}/dds_tools/include DEPS nlohmann_json::nlohmann_json)
+dtr_add_fuzzer(cdr SOURCES ${_idl_sources} ${_idl_text} INCLUDE ${_c}/dds_tools/include
+               DEPS dtr::dds nlohmann_json::nlohmann_json)
 
 # The configuration loaders: each component's loader source (not its whole core library).
 dtr_add_fuzzer(config

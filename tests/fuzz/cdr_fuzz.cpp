@@ -1,4 +1,4 @@
-// CDR decoding of the project's types (components/monitor): the generic IDL-driven decoder
+// CDR decoding of the project's types (components/dds_tools): the generic IDL-driven decoder
 // (cdr_decoder.cpp, what dtr-monitor and the MCAP schemas use) over every struct of
 // idl/dtr.idl, and the Fast DDS type support through deserialize_payload (cdr_payload.hpp,
 // what dtr-replay uses on recorded messages).

@@ -1,4 +1,4 @@
-// The IDL parser (components/monitor idl_model.cpp): the text of an MCAP schema or of
+// The IDL parser (components/dds_tools idl_model.cpp): the text of an MCAP schema or of
 // idl/dtr.idl. Property: a clear IdlError or a model whose every struct can be flattened and
 // its members resolved; never a crash, an overflow or unbounded recursion.
 #include <string>

@@ -1,10 +1,10 @@
 // Writes the CDR seeds of tests/fuzz/corpus/cdr (docs/fuzzing.md): one serialized sample of
-// every type (tests/common/dds_samples.hpp fill()), for both modes of cdr_fuzz.cpp. Not
+// every type (tests/dds/dds_samples.hpp fill()), for both modes of cdr_fuzz.cpp. Not
 // built by CMake; from a default build:
-//   g++ -std=c++17 -Icomponents/monitor/include -Icomponents/common/include -Itests/common \
+//   g++ -std=c++17 -Icomponents/dds_tools/include -Icomponents/common/include -Icomponents/dds/include -Itests/dds \
 //     -Ibuild/default/idl/gen -Ibuild/default/idl/gen/dtr/msg tests/fuzz/make_cdr_seeds.cpp \
-//     components/monitor/src/idl_model.cpp build/default/components/monitor/dtr_idl_text.cpp \
-//     build/default/idl/libdtr_idl.a -lfastrtps -lfastcdr -o /tmp/mkcdr && /tmp/mkcdr tests/fuzz/corpus/cdr
+//     components/dds_tools/src/idl_model.cpp build/default/components/dds_tools/dtr_idl_text.cpp \
+//     build/default/idl/libdtr_idl.a build/default/idl/libdtr_msg.a -lfastrtps -lfastcdr -o /tmp/mkcdr && /tmp/mkcdr tests/fuzz/corpus/cdr
 #include <algorithm>
 #include <cstdio>
 #include <fstream>

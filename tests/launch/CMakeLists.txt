@@ -7,7 +7,7 @@ dtr_add_test(launch_core
   TIMEOUT 60)
 dtr_add_test(launch_process
   SOURCES launcher_process_test.cpp
-  DEPS dtr::common
+  DEPS dtr::dds
   LABELS launch
   TIMEOUT 120)
 add_dependencies(test_launch_process dtr-launch)
@@ -28,7 +28,7 @@ if(TARGET dtr-face)
 endif()
 dtr_add_test(launch_network_profiles
   SOURCES network_profiles_test.cpp
-  DEPS dtr::launch_core
+  DEPS dtr::launch_core fastrtps  # the profiles are parsed with Fast DDS's XML parser
   LABELS launch unit
   TIMEOUT 60)
 

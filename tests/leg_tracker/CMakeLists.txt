@@ -1,4 +1,5 @@
-# Tests of components/leg_tracker (core, driver, executable) and components/sim_lrf.
+# Tests of components/leg_tracker (core, driver, executable), with the emulated sensor of
+# components/sim_lrf.
 set(_unit geometry leg_detector leg_tracker timestamp_mapper config)
 # TIMEOUT 600: leg_tracker_leg_tracker takes a few seconds, but ~170 s under ASan + UBSan
 # (Debug) next to another test on 2 cores.
@@ -8,8 +9,7 @@ foreach(name IN LISTS _unit)
 endforeach()
 dtr_add_test(leg_tracker_scip_client SOURCES scip_client_test.cpp
   DEPS dtr::leg_tracker_driver dtr::sim_lrf LABELS leg_tracker TIMEOUT 120)
-dtr_add_test(sim_lrf SOURCES sim_lrf_test.cpp DEPS dtr::sim_lrf LABELS leg_tracker TIMEOUT 120)
 # End to end: two dtr-sim-lrf and dtr-leg-tracker as processes, a DDS reader in the test.
 dtr_add_test(leg_tracker_e2e SOURCES leg_tracker_e2e_test.cpp
-  DEPS dtr::sim_lrf dtr::common LABELS leg_tracker TIMEOUT 180)
+  DEPS dtr::sim_lrf dtr::dds LABELS leg_tracker TIMEOUT 180)
 add_dependencies(test_leg_tracker_e2e dtr-leg-tracker dtr-sim-lrf)

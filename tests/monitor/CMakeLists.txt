@@ -1,8 +1,6 @@
-# Tests of dtr-monitor and of dtr::dds_tools (IDL model, CDR decoding, type registry).
+# Tests of dtr-monitor (tests/dds_tools has those of dtr::dds_tools).
 set(DTR_MONITOR_TEST_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/record
-    ${PROJECT_SOURCE_DIR}/tests/common)
-dtr_add_test(monitor_idl_cdr SOURCES idl_cdr_test.cpp DEPS dtr::dds_tools dtr::testing_json LABELS tools TIMEOUT 60)
-target_include_directories(test_monitor_idl_cdr PRIVATE ${DTR_MONITOR_TEST_INCLUDES})
+    ${PROJECT_SOURCE_DIR}/tests/dds)
 dtr_add_test(monitor_core SOURCES monitor_core_test.cpp DEPS dtr::monitor_core dtr::testing dtr::testing_json LABELS tools TIMEOUT 60)
 dtr_add_test(monitor_process SOURCES monitor_process_test.cpp DEPS dtr::dds_tools dtr::testing_json LABELS tools TIMEOUT 300)
 target_include_directories(test_monitor_process PRIVATE ${DTR_MONITOR_TEST_INCLUDES})

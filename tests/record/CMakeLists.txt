@@ -1,12 +1,12 @@
-# Tests of dtr::mcap, dtr::record_core and dtr-record, and the helpers the monitor and
-# replay tests share (test publisher, process helpers).
-set(DTR_TOOLS_TEST_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/common)
+# Tests of dtr::record_core and dtr-record, and the helpers the mcap, monitor and replay
+# tests share (test publisher, process helpers).
+set(DTR_TOOLS_TEST_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/dds)
 
-# Publishes the deterministic samples of tests/common/dds_samples.hpp (not a test).
+# Publishes the deterministic samples of tests/dds/dds_samples.hpp (not a test).
 add_executable(dtr_test_publisher test_publisher_main.cpp)
 _dtr_common_flags(dtr_test_publisher)
 target_include_directories(dtr_test_publisher PRIVATE ${DTR_TOOLS_TEST_INCLUDES})
-target_link_libraries(dtr_test_publisher PRIVATE dtr::common CLI11::CLI11)
+target_link_libraries(dtr_test_publisher PRIVATE dtr::dds CLI11::CLI11)
 set_target_properties(dtr_test_publisher PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 function(dtr_tools_test name)
@@ -18,8 +18,6 @@ function(dtr_tools_test name)
   endif()
 endfunction()
 
-dtr_tools_test(mcap_roundtrip SOURCES mcap_roundtrip_test.cpp DEPS dtr::mcap TIMEOUT 60)
-dtr_tools_test(mcap_recovery SOURCES mcap_recovery_test.cpp DEPS dtr::mcap TIMEOUT 120)
 dtr_tools_test(record_core SOURCES record_core_test.cpp DEPS dtr::record_core TIMEOUT 60)
 dtr_tools_test(mcap_foxglove SOURCES mcap_foxglove_test.cpp DEPS dtr::record_core dtr::dds_tools dtr::testing_json TIMEOUT 300)
 dtr_tools_test(record_process SOURCES record_process_test.cpp DEPS dtr::mcap dtr::dds_tools dtr::testing_json

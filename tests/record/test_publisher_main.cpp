@@ -1,4 +1,4 @@
-// dtr_test_publisher: publishes the deterministic samples of tests/common/dds_samples.hpp
+// dtr_test_publisher: publishes the deterministic samples of tests/dds/dds_samples.hpp
 // (sample i of every type; header.seq from the writer) on our topics, for the tests and
 // benchmarks of dtr-monitor, dtr-record and dtr-replay.
 //   dtr_test_publisher --domain D [--qos F] [--topics t1,t2|all] [--count N] [--rate HZ]

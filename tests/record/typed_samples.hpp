@@ -1,6 +1,6 @@
 #pragma once
 // Calls f(Tag<T>{}, topic) for every top-level type of the topic table, with the
-// deterministic samples of tests/common/dds_samples.hpp, and compares decoded values
+// deterministic samples of tests/dds/dds_samples.hpp, and compares decoded values
 // semantically (numbers by value whatever their JSON spelling).
 #include <cmath>
 #include <string>

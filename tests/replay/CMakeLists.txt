@@ -1,12 +1,12 @@
 # Tests of dtr-replay: the replay clock and configuration, the regression runner (with a
 # stand-in core and with the coach's), the golden lesson, and live processes on loopback.
 set(DTR_REPLAY_TEST_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/record
-    ${PROJECT_SOURCE_DIR}/tests/common)
+    ${PROJECT_SOURCE_DIR}/tests/dds)
 
 # A scripted lesson on DDS, the controller's part (not a test).
 add_executable(dtr_test_lesson lesson_publisher_main.cpp)
 _dtr_common_flags(dtr_test_lesson)
-target_link_libraries(dtr_test_lesson PRIVATE dtr::common CLI11::CLI11)
+target_link_libraries(dtr_test_lesson PRIVATE dtr::dds CLI11::CLI11)
 set_target_properties(dtr_test_lesson PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 # Copies chosen topics of a recording into a small file (the golden recordings; not a test).

@@ -21,7 +21,7 @@ endif()
 
 # The whole system over DDS for one short lesson (~1 min). It needs every executable; a
 # missing one makes it skip with a message naming it.
-dtr_add_test(sim_e2e SOURCES ${_st}/e2e_lesson_test.cpp DEPS dtr::common LABELS e2e TIMEOUT 180)
+dtr_add_test(sim_e2e SOURCES ${_st}/e2e_lesson_test.cpp DEPS dtr::dds LABELS e2e TIMEOUT 180)
 # Real-time processes with 5-50 ms deadlines: nothing else runs beside it.
 set_tests_properties(sim_e2e PROPERTIES RUN_SERIAL TRUE)
 foreach(_exe IN ITEMS dtr-launch dtr-sim dtr-ft-sensor dtr-joint-servo dtr-leg-tracker dtr-admittance
@@ -32,7 +32,7 @@ foreach(_exe IN ITEMS dtr-launch dtr-sim dtr-ft-sensor dtr-joint-servo dtr-leg-t
 endforeach()
 
 # The study runner: one thread and several give the same results (runs dtr-sim).
-dtr_add_test(sim_experiment_threads SOURCES ${_st}/experiment_threads_test.cpp DEPS dtr::common
+dtr_add_test(sim_experiment_threads SOURCES ${_st}/experiment_threads_test.cpp DEPS dtr::dds
   LABELS sim TIMEOUT 300)
 if(TARGET dtr-sim)
   add_dependencies(test_sim_experiment_threads dtr-sim)
