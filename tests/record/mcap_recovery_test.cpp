@@ -192,6 +192,86 @@ TEST(McapRecovery, AWriterThatNeverClosedLeavesItsFlushedChunks) {
 }
 
 
+// What SIGKILL leaves of a writer that commits each message as it arrives (dtr-record): the
+// kernel holds every committed byte, including the chunk still open, and the reader gets
+// every committed message back. Read while the writer is open (the kernel's view after a
+// kill), after every commit, and cut inside the last write(2) (a kill during the write).
+class McapStreamRecovery : public ::testing::TestWithParam<Compression> {};
+
+TEST_P(McapStreamRecovery, EveryCommittedMessageSurvivesAKillAtAnyPoint) {
+  const std::string dir = testing::temp_dir("mcap-stream");
+  const std::string path = dir + "/live.mcap";
+  McapWriter w;
+  WriterOptions o;
+  o.compression = GetParam();
+  o.chunk_size = 4096;  // a chunk closes every 30-40 messages
+  o.max_chunk_duration_ns = 0;
+  w.open(path, o);
+  const auto ch = w.add_channel(w.add_schema("s", "omgidl", "struct S { long x; };"), "t", "cdr", {});
+  auto read = [](const std::string& file, ReadReport& rep) {
+    McapReader r;
+    r.open(file);
+    std::uint64_t seen = 0;
+    rep = r.read([&](const MessageView& m) {
+      EXPECT_EQ(m.sequence, seen);
+      EXPECT_EQ(m.size, 100u);
+      EXPECT_EQ(m.data[0], static_cast<std::uint8_t>(seen));
+      EXPECT_EQ(m.data[99], static_cast<std::uint8_t>(seen + 99));
+      ++seen;
+      return true;
+    });
+    return seen;
+  };
+  std::vector<std::uint8_t> p(100);
+  std::uint64_t before = w.file_offset();
+  std::size_t open_chunk_reads = 0;
+  const std::string cut_path = dir + "/cut.mcap";
+  for (std::uint32_t i = 0; i < 300; ++i) {
+    SCOPED_TRACE("message " + std::to_string(i));
+    for (std::size_t k = 0; k < p.size(); ++k) p[k] = static_cast<std::uint8_t>(i + k);
+    const std::uint32_t chunks = w.statistics().chunk_count;
+    ASSERT_TRUE(w.write_message(ch, i, 100 + i, 100 + i, p.data(), p.size()));
+    ASSERT_TRUE(w.commit()) << w.error();
+    // A chunk that closed here got its header written over after its last bytes: a cut of
+    // today's bytes before that point is not a state the file ever was in.
+    const bool closed_one = w.statistics().chunk_count != chunks;
+    ReadReport rep;
+    EXPECT_EQ(read(path, rep), i + 1u);  // nothing committed is lost
+    EXPECT_TRUE(rep.truncated) << rep.problem;
+    EXPECT_FALSE(rep.corrupt) << rep.problem;
+    if (rep.problem.find("that the writer had open") != std::string::npos) ++open_chunk_reads;
+    if (i % 7 == 3 && !closed_one) {
+      // Killed inside the write(2) of message i: every earlier message, and i or not.
+      const std::string bytes = testing::read_file(path);
+      for (const std::uint64_t cut : {before + 1, (before + bytes.size()) / 2, std::uint64_t{bytes.size() - 1}}) {
+        std::ofstream(cut_path, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(cut));
+        ReadReport cr;
+        const std::uint64_t n = read(cut_path, cr);
+        EXPECT_GE(n, i) << "cut at " << cut;
+        EXPECT_LE(n, i + 1u) << "cut at " << cut;
+        EXPECT_FALSE(cr.corrupt) << cr.problem;
+      }
+    }
+    before = w.file_offset();
+  }
+  EXPECT_GT(open_chunk_reads, 250u);  // most reads ended in the open chunk
+  // Closed, the same writer's file is complete and every CRC holds.
+  ASSERT_TRUE(w.close()) << w.error();
+  ReadReport rep;
+  EXPECT_EQ(read(path, rep), 300u);
+  EXPECT_TRUE(rep.ok()) << rep.problem;
+  EXPECT_TRUE(rep.data_crc_checked);
+  McapReader r;
+  r.open(path);
+  EXPECT_TRUE(r.has_summary()) << r.summary_problem();
+  EXPECT_EQ(r.summary_statistics().message_count, 300u);
+  EXPECT_GT(r.chunk_indexes().size(), 5u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Compressions, McapStreamRecovery,
+                         ::testing::Values(Compression::none, Compression::lz4, Compression::zstd),
+                         [](const auto& info) { return std::string(compression_name(info.param)); });
+
 // issue 18: a chunk of a few bytes that claims 4 GiB uncompressed. The reader used to size
 // its buffer from the claim (a 4 GiB zero-filled allocation from a 100-byte file); now every
 // allocation is bounded by what the compressed bytes can expand to and by max_chunk_bytes.

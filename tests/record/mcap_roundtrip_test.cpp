@@ -5,6 +5,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <tuple>
 
 #include "dtr/mcap/byte_reader.hpp"
 #include "dtr/mcap/crc32.hpp"
@@ -21,7 +22,10 @@ std::vector<std::uint8_t> payload(std::uint32_t i) {
   return p;
 }
 
-std::string write_sample_file(const std::string& path, Compression c, std::uint32_t n, std::size_t chunk) {
+// commit_every > 0: McapWriter::commit() after every commit_every-th message (the recorder's
+// crash-safe streaming of the open chunk); 0: chunks are written whole when they close.
+std::string write_sample_file(const std::string& path, Compression c, std::uint32_t n, std::size_t chunk,
+                              std::uint32_t commit_every = 0) {
   McapWriter w;
   WriterOptions o;
   o.compression = c;
@@ -39,17 +43,24 @@ std::string write_sample_file(const std::string& path, Compression c, std::uint3
     const auto p = payload(i);
     const std::uint16_t ch = i % 3 == 0 ? c1 : i % 3 == 1 ? c2 : c3;
     EXPECT_TRUE(w.write_message(ch, i, 1000 + i * 10, 2000 + i, p.data(), p.size()));
+    if (commit_every > 0 && i % commit_every == 0) {
+      EXPECT_TRUE(w.commit()) << w.error();
+    }
   }
   EXPECT_TRUE(w.add_metadata("dtr.record", {{"messages", std::to_string(n)}}));
   EXPECT_TRUE(w.close()) << w.error();
   return path;
 }
 
-class McapRoundTrip : public ::testing::TestWithParam<Compression> {};
+// (compression, commit_every): the file is the same MCAP whether its chunks were streamed.
+class McapRoundTrip : public ::testing::TestWithParam<std::tuple<Compression, std::uint32_t>> {
+ protected:
+  Compression compression() const { return std::get<0>(GetParam()); }
+};
 
 TEST_P(McapRoundTrip, EveryMessageComesBackWithAValidSummary) {
   const std::string dir = testing::temp_dir("mcap");
-  const std::string path = write_sample_file(dir + "/a.mcap", GetParam(), 3000, 8192);
+  const std::string path = write_sample_file(dir + "/a.mcap", compression(), 3000, 8192, std::get<1>(GetParam()));
   const std::string bytes = testing::read_file(path);
   ASSERT_GT(bytes.size(), 2 * sizeof(kMagic));
   EXPECT_EQ(std::memcmp(bytes.data(), kMagic, 8), 0);
@@ -84,7 +95,13 @@ TEST_P(McapRoundTrip, EveryMessageComesBackWithAValidSummary) {
     ASSERT_LT(ci.chunk_start_offset + ci.chunk_length, bytes.size());
     EXPECT_EQ(bytes[ci.chunk_start_offset], 0x06);
     // An incompressible chunk is stored as it is (compression "").
-    EXPECT_TRUE(ci.compression.empty() || ci.compression == compression_field(GetParam())) << ci.compression;
+    EXPECT_TRUE(ci.compression.empty() || ci.compression == compression_field(compression())) << ci.compression;
+    // The header a streamed chunk got when it closed: its lengths, not kOpenChunkLength.
+    ByteReader hr(reinterpret_cast<const std::uint8_t*>(bytes.data()) + ci.chunk_start_offset + 1, 8 + 24 + 8);
+    EXPECT_EQ(hr.u64() + 9, ci.chunk_length);
+    hr.u64();
+    hr.u64();
+    EXPECT_EQ(hr.u64(), ci.uncompressed_size);
     if (!ci.compression.empty()) ++compressed;
     EXPECT_FALSE(ci.message_index_offsets.empty());
     std::uint64_t idx_total = 0;
@@ -98,7 +115,7 @@ TEST_P(McapRoundTrip, EveryMessageComesBackWithAValidSummary) {
     EXPECT_EQ(idx_total, ci.message_index_length);
     EXPECT_EQ(ci.chunk_start_offset + ci.chunk_length, ci.message_index_offsets.begin()->second);
   }
-  if (GetParam() != Compression::none) {
+  if (compression() != Compression::none) {
     EXPECT_GT(compressed, r.chunk_indexes().size() / 2);
   }
   // Linear read: every byte, in order, every CRC.
@@ -126,8 +143,12 @@ TEST_P(McapRoundTrip, EveryMessageComesBackWithAValidSummary) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Compressions, McapRoundTrip,
-                         ::testing::Values(Compression::none, Compression::lz4, Compression::zstd),
-                         [](const auto& info) { return std::string(compression_name(info.param)); });
+                         ::testing::Combine(::testing::Values(Compression::none, Compression::lz4, Compression::zstd),
+                                            ::testing::Values(0u, 1u, 7u)),
+                         [](const auto& info) {
+                           return std::string(compression_name(std::get<0>(info.param))) + "_commit" +
+                                  std::to_string(std::get<1>(info.param));
+                         });
 
 TEST(McapWriter, CompressesRepetitiveChunks) {
   const std::string dir = testing::temp_dir("mcap");

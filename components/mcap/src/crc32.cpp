@@ -22,6 +22,11 @@ void Crc32::update(const void* data, std::size_t size) noexcept {
   state_ = static_cast<std::uint32_t>(c) ^ 0xFFFFFFFFu;
 }
 
+void Crc32::append(std::uint32_t crc, std::uint64_t length) noexcept {
+  const uLong c = crc32_combine(value(), crc, static_cast<z_off_t>(length));
+  state_ = static_cast<std::uint32_t>(c) ^ 0xFFFFFFFFu;
+}
+
 std::uint32_t Crc32::of(const void* data, std::size_t size) noexcept {
   Crc32 c;
   c.update(data, size);

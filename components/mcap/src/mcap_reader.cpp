@@ -396,6 +396,58 @@ ReadReport McapReader::read(const std::function<bool(const MessageView&)>& on_me
     const std::uint8_t code = pr.u8();
     const std::uint64_t len = pr.u64();
     const std::uint64_t avail = size_ - pos - kRecordPrefix;
+    if (code == op(Opcode::chunk) && len == kOpenChunkLength) {
+      // The chunk a writer streamed into the file (McapWriter::commit) and never closed: it
+      // was killed. Its records up to the last complete one are what it had committed.
+      if (avail > options.max_chunk_bytes) {
+        fail(false, "the open Chunk " + at_byte(pos) + " holds " + std::to_string(avail) +
+                        " bytes, more than the reader's maximum of " + std::to_string(options.max_chunk_bytes));
+        break;
+      }
+      if (!read_at(pos + kRecordPrefix, static_cast<std::size_t>(avail), record_)) {
+        fail(true, "read error " + at_byte(pos));
+        break;
+      }
+      ByteReader b(record_.data(), record_.size());
+      b.u64();
+      b.u64();
+      const std::uint64_t usize = b.u64();
+      b.u32();
+      const std::string compression = b.string();
+      const std::uint64_t rlen = b.u64();
+      if (b.failed()) {
+        fail(true, "truncated " + at_byte(pos) + ": the file ends inside the header of the chunk the writer had open");
+        break;
+      }
+      if (usize != kOpenChunkLength || rlen != kOpenChunkLength) {
+        fail(false, "malformed Chunk record " + at_byte(pos) + " (open length, closed records length)");
+        break;
+      }
+      const std::string err = codec_.decompress_prefix(compression, b.position(), b.remaining(), chunk_,
+                                                       options.max_chunk_bytes);
+      ++rep.chunks;
+      ByteReader inner(chunk_.data(), chunk_.size());
+      std::uint64_t records = 0;
+      bool go = true;
+      while (go && inner.remaining() >= kRecordPrefix) {
+        const std::uint8_t c = inner.u8();
+        const std::uint64_t l = inner.u64();
+        if (l > inner.remaining()) break;  // the record the writer was killed in (or an uncommitted tail)
+        const std::uint8_t* body = inner.take(static_cast<std::size_t>(l));
+        go = handle(c, body, static_cast<std::size_t>(l), pos);
+        ++records;
+      }
+      if (!go) break;
+      const std::string what = "the file ends inside the chunk " + at_byte(pos) +
+                               " that the writer had open (it was killed before closing it): read its " +
+                               std::to_string(records) + " complete record(s), which no CRC covers";
+      if (!err.empty()) {
+        fail(false, what + "; then " + err);
+      } else {
+        fail(true, "truncated: " + what);
+      }
+      break;
+    }
     if (len > avail) {
       fail(true, std::string("truncated ") + at_byte(pos) + ": the file ends inside a " +
                      opcode_name(code) + " record (" + std::to_string(len) + " bytes, " +

@@ -34,8 +34,10 @@ void McapWriter::open(const std::string& path, const WriterOptions& options) {
   data_crc_.reset();
   chunk_.clear();
   chunk_.reserve(options_.chunk_size + (64u << 10));
-  index_.clear();
+  chunk_bytes_ = 0;
+  for (auto& entries : index_) entries.clear();
   chunk_has_messages_ = false;
+  streaming_ = false;
   schemas_.clear();
   channels_.clear();
   chunk_indexes_.clear();
@@ -76,6 +78,34 @@ bool McapWriter::write_file(const std::uint8_t* data, std::size_t size, bool dat
   return true;
 }
 
+bool McapWriter::pwrite_file(const std::uint8_t* data, std::size_t size, std::uint64_t at) {
+  if (fd_ < 0) return false;
+  std::size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::pwrite(fd_, data + done, size - done, static_cast<off_t>(at + done));
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return fail(std::string("write failed: ") + std::strerror(errno));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+void McapWriter::append_chunk_header(std::vector<std::uint8_t>& out, std::uint64_t start, std::uint64_t end,
+                                     std::uint64_t uncompressed, std::uint32_t crc, const std::string& field,
+                                     std::uint64_t body_size, std::uint64_t record_length) const {
+  ByteWriter w(out);
+  w.u8(op(Opcode::chunk));
+  w.u64(record_length);
+  w.u64(start);
+  w.u64(end);
+  w.u64(uncompressed);
+  w.u32(crc);
+  w.string(field);
+  w.u64(body_size);
+}
+
 void McapWriter::append_schema(const Schema& s, std::vector<std::uint8_t>& out) const {
   ByteWriter w(out);
   const std::size_t at = w.begin_record(op(Opcode::schema));
@@ -104,7 +134,9 @@ std::uint16_t McapWriter::add_schema(const std::string& name, const std::string&
   }
   if (schemas_.size() >= 0xFFFEu) throw McapError(path_ + ": too many schemas");
   Schema s{static_cast<std::uint16_t>(schemas_.size() + 1), name, encoding, data};
+  const std::size_t before = chunk_.size();
   append_schema(s, chunk_);
+  chunk_bytes_ += chunk_.size() - before;
   schemas_.push_back(std::move(s));
   return schemas_.back().id;
 }
@@ -117,7 +149,9 @@ std::uint16_t McapWriter::add_channel(std::uint16_t schema_id, const std::string
   // Ids start at 1 (0 is valid for channels, but 1.. reads better next to schema ids).
   Channel c{static_cast<std::uint16_t>(channels_.size() + 1), schema_id, topic, message_encoding,
             metadata};
+  const std::size_t before = chunk_.size();
   append_channel(c, chunk_);
+  chunk_bytes_ += chunk_.size() - before;
   channels_.push_back(std::move(c));
   return channels_.back().id;
 }
@@ -133,15 +167,22 @@ bool McapWriter::write_message(std::uint16_t channel_id, std::uint32_t sequence,
     error_ = path_ + ": message on unknown channel " + std::to_string(channel_id);
     return false;
   }
-  const std::uint64_t offset = chunk_.size();
-  ByteWriter w(chunk_);
-  w.u8(op(Opcode::message));
-  w.u64(2 + 4 + 8 + 8 + size);
-  w.u16(channel_id);
-  w.u32(sequence);
-  w.u64(log_time);
-  w.u64(publish_time);
-  w.bytes(data, size);
+  // The record's 31 bytes of prefix and fields at once, then the payload (no per-byte appends).
+  const std::uint64_t offset = chunk_bytes_;
+  std::uint8_t head[1 + 8 + 2 + 4 + 8 + 8];
+  auto le = [&head](std::size_t at, std::uint64_t v, int n) {
+    for (int i = 0; i < n; ++i) head[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
+  };
+  head[0] = op(Opcode::message);
+  le(1, 2 + 4 + 8 + 8 + size, 8);
+  le(9, channel_id, 2);
+  le(11, sequence, 4);
+  le(15, log_time, 8);
+  le(23, publish_time, 8);
+  chunk_.insert(chunk_.end(), head, head + sizeof head);
+  chunk_.insert(chunk_.end(), data, data + size);
+  chunk_bytes_ += sizeof head + size;
+  if (index_.size() <= channel_id) index_.resize(channel_id + 1u);
   index_[channel_id].emplace_back(log_time, offset);
   if (!chunk_has_messages_) {
     chunk_start_ = chunk_end_ = log_time;
@@ -157,7 +198,7 @@ bool McapWriter::write_message(std::uint16_t channel_id, std::uint32_t sequence,
   ++stats_.message_count;
   ++stats_.channel_message_counts[channel_id];
 
-  if (chunk_.size() >= options_.chunk_size ||
+  if (chunk_bytes_ >= options_.chunk_size ||
       (options_.max_chunk_duration_ns > 0 && chunk_end_ - chunk_start_ >= options_.max_chunk_duration_ns)) {
     return flush_chunk();
   }
@@ -170,8 +211,119 @@ bool McapWriter::flush_if_older(std::uint64_t now) {
   return true;
 }
 
+bool McapWriter::commit() {
+  if (!is_open()) return false;
+  if (chunk_.empty()) return true;
+  if (!streaming_) {
+    // The chunk's header with open lengths (kOpenChunkLength), written over when it closes.
+    streaming_ = true;
+    stream_offset_ = offset_;
+    stream_compression_ = options_.compression;
+    stream_body_ = 0;
+    stream_body_crc_.reset();
+    stream_records_crc_.reset();
+    scratch_.clear();
+    append_chunk_header(scratch_, chunk_has_messages_ ? chunk_start_ : 0, chunk_has_messages_ ? chunk_end_ : 0,
+                        kOpenChunkLength, 0, compression_field(stream_compression_), kOpenChunkLength,
+                        kOpenChunkLength);
+    stream_header_size_ = scratch_.size();
+    if (stream_compression_ != Compression::none) {
+      if (const char* e = codec_.stream_begin(stream_compression_, options_.zstd_level, scratch_)) {
+        return fail(std::string("chunk compression failed: ") + e);
+      }
+    }
+    stream_body_ = scratch_.size() - stream_header_size_;
+    stream_body_crc_.update(scratch_.data() + stream_header_size_, stream_body_);
+    // Not yet in the data section's CRC: the header changes when the chunk closes.
+    if (!write_file(scratch_.data(), scratch_.size(), false)) return false;
+  }
+  stream_records_crc_.update(chunk_.data(), chunk_.size());
+  const std::uint8_t* body = chunk_.data();
+  std::size_t body_size = chunk_.size();
+  if (stream_compression_ != Compression::none) {
+    compressed_.clear();
+    if (const char* e = codec_.stream_flush(chunk_.data(), chunk_.size(), compressed_)) {
+      return fail(std::string("chunk compression failed: ") + e);
+    }
+    body = compressed_.data();
+    body_size = compressed_.size();
+  }
+  stream_body_crc_.update(body, body_size);
+  stream_body_ += body_size;
+  if (!write_file(body, body_size, false)) return false;
+  chunk_.clear();
+  return true;
+}
+
+bool McapWriter::flush_streamed_chunk() {
+  // The rest of the records and the frame's end, then the real header over the open one.
+  const std::uint8_t* body = chunk_.data();
+  std::size_t body_size = chunk_.size();
+  stream_records_crc_.update(chunk_.data(), chunk_.size());
+  if (stream_compression_ != Compression::none) {
+    compressed_.clear();
+    if (const char* e = codec_.stream_end(chunk_.data(), chunk_.size(), compressed_)) {
+      return fail(std::string("chunk compression failed: ") + e);
+    }
+    body = compressed_.data();
+    body_size = compressed_.size();
+  }
+  stream_body_crc_.update(body, body_size);
+  stream_body_ += body_size;
+  if (body_size > 0 && !write_file(body, body_size, false)) return false;
+
+  const std::string field = compression_field(stream_compression_);
+  ChunkIndex ci;
+  ci.message_start_time = chunk_has_messages_ ? chunk_start_ : 0;
+  ci.message_end_time = chunk_has_messages_ ? chunk_end_ : 0;
+  ci.chunk_start_offset = stream_offset_;
+  ci.compression = field;
+  ci.compressed_size = stream_body_;
+  ci.uncompressed_size = chunk_bytes_;
+  const std::uint64_t content = 8 + 8 + 8 + 4 + 4 + field.size() + 8 + stream_body_;
+  ci.chunk_length = kRecordPrefix + content;
+  scratch_.clear();
+  append_chunk_header(scratch_, ci.message_start_time, ci.message_end_time, ci.uncompressed_size,
+                      stream_records_crc_.value(), field, stream_body_, content);
+  if (scratch_.size() != stream_header_size_) return fail("chunk header changed size");  // not reached
+  if (!pwrite_file(scratch_.data(), scratch_.size(), stream_offset_)) return false;
+  data_crc_.update(scratch_.data(), scratch_.size());
+  data_crc_.append(stream_body_crc_.value(), stream_body_);
+  streaming_ = false;
+  chunk_.clear();
+
+  scratch_.clear();
+  ByteWriter w(scratch_);
+  const std::uint64_t index_start = offset_;
+  for (std::size_t channel = 0; channel < index_.size(); ++channel) {
+    auto& entries = index_[channel];
+    if (entries.empty()) continue;
+    ci.message_index_offsets[static_cast<std::uint16_t>(channel)] = index_start + scratch_.size();
+    const std::size_t at = w.begin_record(op(Opcode::message_index));
+    w.u16(static_cast<std::uint16_t>(channel));
+    w.u32(static_cast<std::uint32_t>(entries.size() * 16));
+    for (const auto& [t, off] : entries) {
+      w.u64(t);
+      w.u64(off);
+    }
+    w.end_record(at);
+    entries.clear();
+  }
+  ci.message_index_length = scratch_.size();
+  if (!scratch_.empty() && !write_file(scratch_.data(), scratch_.size())) return false;
+  if (options_.sync_chunks && ::fdatasync(fd_) != 0) {
+    return fail(std::string("fdatasync failed: ") + std::strerror(errno));
+  }
+  chunk_indexes_.push_back(std::move(ci));
+  ++stats_.chunk_count;
+  chunk_bytes_ = 0;
+  chunk_has_messages_ = false;
+  return true;
+}
+
 bool McapWriter::flush_chunk() {
   if (!is_open()) return false;
+  if (streaming_) return flush_streamed_chunk();
   if (chunk_.empty()) return true;
   const std::uint32_t crc = Crc32::of(chunk_.data(), chunk_.size());
   if (const char* e = codec_.compress(options_.compression, options_.zstd_level, chunk_.data(),
@@ -215,16 +367,19 @@ bool McapWriter::flush_chunk() {
 
   scratch_.clear();
   const std::uint64_t index_start = offset_;
-  for (const auto& [channel, entries] : index_) {
-    ci.message_index_offsets[channel] = index_start + scratch_.size();
+  for (std::size_t channel = 0; channel < index_.size(); ++channel) {
+    auto& entries = index_[channel];
+    if (entries.empty()) continue;
+    ci.message_index_offsets[static_cast<std::uint16_t>(channel)] = index_start + scratch_.size();
     const std::size_t at = w.begin_record(op(Opcode::message_index));
-    w.u16(channel);
+    w.u16(static_cast<std::uint16_t>(channel));
     w.u32(static_cast<std::uint32_t>(entries.size() * 16));
     for (const auto& [t, off] : entries) {
       w.u64(t);
       w.u64(off);
     }
     w.end_record(at);
+    entries.clear();
   }
   ci.message_index_length = scratch_.size();
   if (!scratch_.empty() && !write_file(scratch_.data(), scratch_.size())) return false;
@@ -234,15 +389,16 @@ bool McapWriter::flush_chunk() {
   chunk_indexes_.push_back(std::move(ci));
   ++stats_.chunk_count;
   chunk_.clear();
-  index_.clear();
+  chunk_bytes_ = 0;
   chunk_has_messages_ = false;
   return true;
 }
 
 bool McapWriter::add_metadata(const std::string& name, const StringMap& metadata) {
-  // Outside chunks; the open chunk stays in memory and follows (its Schema and Channel
-  // records still come before its messages).
+  // Outside chunks; an unstreamed open chunk stays in memory and follows (its Schema and
+  // Channel records still come before its messages); a streamed one closes first.
   if (!is_open()) return false;
+  if (streaming_ && !flush_chunk()) return false;
   scratch_.clear();
   ByteWriter w(scratch_);
   const std::size_t at = w.begin_record(op(Opcode::metadata));
@@ -258,6 +414,7 @@ bool McapWriter::add_attachment(const std::string& name, const std::string& medi
                                 std::uint64_t log_time, std::uint64_t create_time,
                                 const std::string& data) {
   if (!is_open()) return false;
+  if (streaming_ && !flush_chunk()) return false;
   scratch_.clear();
   ByteWriter w(scratch_);
   const std::size_t at = w.begin_record(op(Opcode::attachment));

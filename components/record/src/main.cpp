@@ -1,8 +1,9 @@
 // dtr-record: records DDS topics into MCAP files (chunked, indexed, CRCs, zstd/lz4),
 // schema encoding omgidl (flattened IDL of each type), message encoding cdr (the
 // serialized payload exactly as received), channel metadata with the topic's QoS. Counts
-// every sample and every sequence gap; survives kill -9 (the file is readable up to its
-// last complete chunk). Also records the Foxglove schema channels of the 3D picture
+// every sample and every sequence gap; survives kill -9 without losing a sample it took:
+// each batch of samples goes into the file (the page cache) as it arrives, into the chunk
+// open at the time (McapWriter::commit), and McapReader recovers that chunk. Also records the Foxglove schema channels of the 3D picture
 // (dtr/foxglove/*: frame transforms, laser scans, legs, desired path; dtr::foxglove_scene),
 // made from the recorded samples, subject to the same --topics / --exclude.
 #include <CLI/CLI.hpp>
@@ -148,6 +149,8 @@ class RecordNode : public Component {
     ProgressLine progress;  // on a terminal only
     while (!StopSignal::requested() && !(end > 0 && wall_time_ns() >= end)) {
       loop_.spin_once(std::chrono::milliseconds(20));
+      // Every sample of the batch into the page cache now: a SIGKILL from here loses none.
+      if (error_.empty() && !recording_->commit()) error_ = recording_->error();
       if (!error_.empty()) break;
       const std::int64_t now = wall_time_ns();
       if (!recording_->tick(static_cast<std::uint64_t>(now))) {
@@ -176,6 +179,7 @@ class RecordNode : public Component {
     progress.finish();
     // Drain what is already here before closing.
     while (error_.empty() && loop_.spin_once(std::chrono::milliseconds(0)) > 0) {
+      if (!recording_->commit()) error_ = recording_->error();
     }
     if (!error_.empty()) {
       std::fprintf(stderr, "dtr-record: error: %s\n", error_.c_str());

@@ -138,6 +138,15 @@ bool Recording::tick(std::uint64_t now_ns) {
   return true;
 }
 
+bool Recording::commit() {
+  if (closed_) return true;
+  if (!writer_.commit()) {
+    error_ = writer_.error();
+    return false;
+  }
+  return true;
+}
+
 bool Recording::close() { return finish_file(); }
 
 }  // namespace dtr::record

@@ -43,6 +43,20 @@ class Codec {
   // block). Unknown compression: 0.
   static std::uint64_t max_expansion(const std::string& field, std::uint64_t compressed) noexcept;
 
+  // Streaming compression of one chunk whose records go into the file as they arrive
+  // (McapWriter::commit): stream_begin() starts a frame, stream_flush() appends to `out`
+  // every byte needed to decompress all input so far (zstd ZSTD_e_flush, lz4 autoFlush),
+  // stream_end() the frame's end. What the three append is one frame of `c`, as compress()
+  // would write (without the content size, unknown when the frame starts). Not for none.
+  const char* stream_begin(Compression c, int level, std::vector<std::uint8_t>& out);
+  const char* stream_flush(const std::uint8_t* in, std::size_t size, std::vector<std::uint8_t>& out);
+  const char* stream_end(const std::uint8_t* in, std::size_t size, std::vector<std::uint8_t>& out);
+  // Recovery of a frame cut short (the chunk a killed writer had open): every byte its
+  // complete blocks hold, at most `max_size`. Returns "" or what went wrong (`out` then
+  // holds what was decoded before the damage).
+  std::string decompress_prefix(const std::string& field, const std::uint8_t* in, std::size_t size,
+                                std::vector<std::uint8_t>& out, std::uint64_t max_size);
+
  private:
   struct Contexts;
   std::unique_ptr<Contexts> ctx_;

@@ -7,7 +7,9 @@
 // stops at the first one that is incomplete (a file cut by kill -9 or a full disk) or
 // damaged (bad CRC, bad length, unknown channel), delivering every message before it, and
 // says what happened and where in ReadReport. A damaged file never throws and never reads
-// out of bounds.
+// out of bounds. The chunk a killed writer had open (streamed by McapWriter::commit, its
+// lengths still kOpenChunkLength) is read up to its last complete record (no CRC covers
+// those; ReadReport says so), so a SIGKILL loses nothing the writer had committed.
 #include <cstdint>
 #include <cstdio>
 #include <functional>

@@ -6,10 +6,13 @@
 // and Metadata Indexes, Statistics) with one Summary Offset per group, then the Footer
 // (summary CRC) and the trailing magic.
 //
-// Crash safety: every completed chunk is handed to the kernel with write(2) at once, so a
-// process killed with SIGKILL leaves a file that is valid up to its last complete chunk
-// (McapReader recovers it). Chunks close by size and by age (max_chunk_duration_ns of log
-// time, or flush_if_older() from an idle loop), which bounds what a crash can lose.
+// Crash safety: commit() hands the records appended since the last commit to the kernel
+// with one write(2) (compressed as a flushed block of the chunk's frame), into a Chunk record
+// streamed into the file whose lengths say kOpenChunkLength until the chunk closes and its
+// header is written over (pwrite). A process killed with SIGKILL therefore loses nothing it
+// committed: the page cache holds it, and McapReader recovers the open chunk's records. A
+// writer that never calls commit() writes each chunk whole when it closes (by size, by age:
+// max_chunk_duration_ns of log time, or flush_if_older() from an idle loop), as before.
 #include <cstdint>
 #include <map>
 #include <string>
@@ -61,6 +64,10 @@ class McapWriter {
   bool add_attachment(const std::string& name, const std::string& media_type,
                       std::uint64_t log_time, std::uint64_t create_time, const std::string& data);
 
+  // Writes what was appended since the last commit into the file now (one write(2); the
+  // chunk's header is written first, with open lengths, at the chunk's first commit). No-op
+  // when nothing is pending. Returns false after an I/O error (the file is then closed).
+  bool commit();
   // Closes the current chunk now (no-op when empty).
   bool flush_chunk();
   // Closes the current chunk when its first message is older than the configured
@@ -72,7 +79,7 @@ class McapWriter {
 
   const std::string& error() const noexcept { return error_; }
   const std::string& path() const noexcept { return path_; }
-  // Bytes handed to the file so far plus the open chunk's uncompressed bytes.
+  // Bytes handed to the file so far plus the open chunk's uncommitted uncompressed bytes.
   std::uint64_t size_estimate() const noexcept { return offset_ + chunk_.size(); }
   std::uint64_t file_offset() const noexcept { return offset_; }
   const Statistics& statistics() const noexcept { return stats_; }
@@ -80,6 +87,11 @@ class McapWriter {
 
  private:
   bool write_file(const std::uint8_t* data, std::size_t size, bool data_section = true);
+  bool pwrite_file(const std::uint8_t* data, std::size_t size, std::uint64_t at);
+  bool flush_streamed_chunk();
+  void append_chunk_header(std::vector<std::uint8_t>& out, std::uint64_t start, std::uint64_t end,
+                           std::uint64_t uncompressed, std::uint32_t crc, const std::string& field,
+                           std::uint64_t body_size, std::uint64_t record_length) const;
   bool fail(const std::string& what);
   void append_schema(const Schema& s, std::vector<std::uint8_t>& out) const;
   void append_channel(const Channel& c, std::vector<std::uint8_t>& out) const;
@@ -91,12 +103,24 @@ class McapWriter {
   std::uint64_t offset_ = 0;
   Crc32 data_crc_;
 
-  // The open chunk.
+  // The open chunk: chunk_ holds its records not committed yet (all of them when the chunk
+  // was never committed), chunk_bytes_ counts every record byte of the chunk.
   std::vector<std::uint8_t> chunk_;
+  std::uint64_t chunk_bytes_ = 0;
   std::uint64_t chunk_start_ = 0;
   std::uint64_t chunk_end_ = 0;
   bool chunk_has_messages_ = false;
-  std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> index_;
+  // Message Index entries (log time, offset in the chunk's records) by channel id.
+  std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> index_;
+  // A chunk streamed into the file (commit()): where its record starts, the header's size,
+  // the compression it streams, the body bytes written and their CRC, the records' CRC.
+  bool streaming_ = false;
+  std::uint64_t stream_offset_ = 0;
+  std::size_t stream_header_size_ = 0;
+  Compression stream_compression_ = Compression::none;
+  std::uint64_t stream_body_ = 0;
+  Crc32 stream_body_crc_;
+  Crc32 stream_records_crc_;
 
   std::vector<std::uint8_t> compressed_;
   std::vector<std::uint8_t> scratch_;

@@ -16,6 +16,12 @@ inline constexpr unsigned char kMagic[8] = {0x89, 'M', 'C', 'A', 'P', 0x30, '\r'
 inline constexpr std::size_t kRecordPrefix = 9;  // opcode + content length
 // Footer content: summary_start u64, summary_offset_start u64, summary_crc u32.
 inline constexpr std::size_t kFooterContent = 20;
+// The length a writer puts in a Chunk record it streams into the file as its records arrive
+// (McapWriter::commit), and in that chunk's records length, until the chunk closes and the
+// real lengths are written over them. 2^53 - 1: a file cut there (SIGKILL) reads as a record
+// that never ends, so a standard stream reader stops before it (JavaScript's largest exact
+// integer, which @mcap/core still takes as a length); McapReader recovers its records.
+inline constexpr std::uint64_t kOpenChunkLength = (std::uint64_t{1} << 53) - 1;
 inline constexpr std::size_t kFooterAndMagic = kRecordPrefix + kFooterContent + sizeof(kMagic);
 
 enum class Opcode : std::uint8_t {

@@ -49,6 +49,10 @@ class Recording {
   // on an I/O error (error() says what).
   bool add(const ChannelSpec& channel, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
            std::uint32_t sequence, const std::uint8_t* data, std::size_t size);
+  // Hands what add() appended since the last commit to the kernel (one write(2)): from
+  // here a SIGKILL of the process loses none of it (McapWriter::commit). The recorder calls
+  // it once per batch of samples taken.
+  bool commit();
   // Idle housekeeping: writes a chunk that has been open too long.
   bool tick(std::uint64_t now_ns);
   // Writes the counts and closes the file (idempotent).
