@@ -1,6 +1,8 @@
 // MCAP writer and reader throughput on a lesson's topics at their real rates (60 s of
 // recording): MB/s and messages/s written and read back, compression ratio, per
-// compression. The recorder's file side, without DDS.
+// compression and per commit pattern (dtr-record commits each batch it takes, so a SIGKILL
+// loses none of it: "1ms" commits what is due in each 1 ms step, "msg" every message alone,
+// the worst case; "never" writes each 0.1 s chunk whole). The recorder's file side, no DDS.
 //   bench_mcap_writer [SECONDS_OF_LESSON]
 #include <chrono>
 #include <cstdio>
@@ -35,15 +37,18 @@ int main(int argc, char** argv) {
   }
   std::printf("lesson of %.0f s: wrench, joint command, couple state 1 kHz; joint state 250 Hz; scans 80 Hz; legs 40 Hz\n",
               seconds);
-  std::printf("%-6s %10s %10s %12s %10s %10s %12s %8s\n", "codec", "messages", "MB_in", "write_MB/s", "write_kmsg/s",
+  std::printf("%-6s %-6s %10s %10s %12s %10s %10s %12s %8s\n", "codec", "commit", "messages", "MB_in", "write_MB/s", "write_kmsg/s",
               "file_MB", "read_MB/s", "ratio");
-  for (mcap::Compression c : {mcap::Compression::none, mcap::Compression::lz4, mcap::Compression::zstd}) {
+  for (mcap::Compression c : {mcap::Compression::none, mcap::Compression::lz4, mcap::Compression::zstd})
+  for (const char* commit : {"never", "1ms", "msg"}) {
     char path[] = "/tmp/dtr-bench-mcap-XXXXXX";
     const int fd = mkstemp(path);
     close(fd);
+    std::remove(path);  // a unique name; Recording never writes over an existing file
     record::RecordingOptions o;
     o.output = path;
     o.writer.compression = c;
+    o.writer.max_chunk_duration_ns = 100000000ull;  // config/record.yaml chunk_max_duration_s
     record::Recording rec(o);
     rec.open(0);
     std::uint64_t n = 0, bytes = 0;
@@ -57,10 +62,12 @@ int main(int argc, char** argv) {
         for (std::uint64_t k = 0; k < due; ++k) {
           const auto& s = p.samples[(n + k) % p.samples.size()];
           rec.add(p.ch, 1000000000ull + ms * 1000000ull, 0, static_cast<std::uint32_t>(n), s.data(), s.size());
+          if (commit[0] == 'm') rec.commit();
           bytes += s.size();
           ++n;
         }
       }
+      if (commit[0] == '1') rec.commit();
     }
     rec.close();
     const double tw = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -70,7 +77,7 @@ int main(int argc, char** argv) {
     const mcap::ReadReport rep = r.read([](const mcap::MessageView&) { return true; });
     const double tr = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     const double file_mb = static_cast<double>(r.file_size()) / 1e6;
-    std::printf("%-6s %10llu %10.1f %12.1f %10.1f %10.1f %12.1f %8.2f%s\n", mcap::compression_name(c),
+    std::printf("%-6s %-6s %10llu %10.1f %12.1f %10.1f %10.1f %12.1f %8.2f%s\n", mcap::compression_name(c), commit,
                 static_cast<unsigned long long>(n), static_cast<double>(bytes) / 1e6, static_cast<double>(bytes) / 1e6 / tw,
                 static_cast<double>(n) / 1e3 / tw, file_mb, static_cast<double>(bytes) / 1e6 / tr,
                 static_cast<double>(bytes) / 1e6 / file_mb, rep.ok() ? "" : "  READ FAILED");

@@ -196,14 +196,16 @@ TEST(McapRecovery, AWriterThatNeverClosedLeavesItsFlushedChunks) {
 // kernel holds every committed byte, including the chunk still open, and the reader gets
 // every committed message back. Read while the writer is open (the kernel's view after a
 // kill), after every commit, and cut inside the last write(2) (a kill during the write).
-class McapStreamRecovery : public ::testing::TestWithParam<Compression> {};
+// (compression, mapped): written with write(2) or through the mapping of reserved space.
+class McapStreamRecovery : public ::testing::TestWithParam<std::tuple<Compression, bool>> {};
 
 TEST_P(McapStreamRecovery, EveryCommittedMessageSurvivesAKillAtAnyPoint) {
   const std::string dir = testing::temp_dir("mcap-stream");
   const std::string path = dir + "/live.mcap";
   McapWriter w;
   WriterOptions o;
-  o.compression = GetParam();
+  o.compression = std::get<0>(GetParam());
+  o.mapped = std::get<1>(GetParam());
   o.chunk_size = 4096;  // a chunk closes every 30-40 messages
   o.max_chunk_duration_ns = 0;
   w.open(path, o);
@@ -241,8 +243,12 @@ TEST_P(McapStreamRecovery, EveryCommittedMessageSurvivesAKillAtAnyPoint) {
     EXPECT_FALSE(rep.corrupt) << rep.problem;
     if (rep.problem.find("that the writer had open") != std::string::npos) ++open_chunk_reads;
     if (i % 7 == 3 && !closed_one) {
-      // Killed inside the write(2) of message i: every earlier message, and i or not.
-      const std::string bytes = testing::read_file(path);
+      // Killed inside the write of message i: every earlier message, and i or not.
+      const std::string bytes = testing::read_file(path).substr(0, w.file_offset());
+      if (o.mapped) {
+        // What a kill leaves: the reserved zeros after the data.
+        EXPECT_GT(static_cast<std::uint64_t>(testing::file_size(path)), w.file_offset());
+      }
       for (const std::uint64_t cut : {before + 1, (before + bytes.size()) / 2, std::uint64_t{bytes.size() - 1}}) {
         std::ofstream(cut_path, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(cut));
         ReadReport cr;
@@ -266,11 +272,16 @@ TEST_P(McapStreamRecovery, EveryCommittedMessageSurvivesAKillAtAnyPoint) {
   EXPECT_TRUE(r.has_summary()) << r.summary_problem();
   EXPECT_EQ(r.summary_statistics().message_count, 300u);
   EXPECT_GT(r.chunk_indexes().size(), 5u);
+  EXPECT_EQ(static_cast<std::uint64_t>(testing::file_size(path)), w.file_offset());  // no reserved space left
 }
 
 INSTANTIATE_TEST_SUITE_P(Compressions, McapStreamRecovery,
-                         ::testing::Values(Compression::none, Compression::lz4, Compression::zstd),
-                         [](const auto& info) { return std::string(compression_name(info.param)); });
+                         ::testing::Combine(::testing::Values(Compression::none, Compression::lz4, Compression::zstd),
+                                            ::testing::Bool()),
+                         [](const auto& info) {
+                           return std::string(compression_name(std::get<0>(info.param))) +
+                                  (std::get<1>(info.param) ? "_mapped" : "_write");
+                         });
 
 // issue 18: a chunk of a few bytes that claims 4 GiB uncompressed. The reader used to size
 // its buffer from the claim (a 4 GiB zero-filled allocation from a 100-byte file); now every

@@ -1,10 +1,13 @@
 // dtr-record as a process on a loopback domain of its own: every sample of every topic is
-// recorded (counted, no loss), the file passes the independent readers, a kill -9 leaves a
-// file readable up to its last complete chunk, splitting, errors.
+// recorded (counted, no loss), the file passes the independent readers, a kill -9 loses no
+// sample the recorder took (the open chunk is read back), splitting, errors.
 #include <gtest/gtest.h>
 
 #include <signal.h>
 
+#include <chrono>
+#include <fstream>
+#include <thread>
 #include <map>
 
 #include "dtr/mcap/mcap_reader.hpp"
@@ -100,7 +103,30 @@ TEST(RecordProcess, RecordsEverySampleOfEveryTopicWithoutLoss) {
   EXPECT_EQ(run_checker(checker, {file}, lines, &err), 0) << (lines.empty() ? err : lines.back());
 }
 
-TEST(RecordProcess, SurvivesKill9UpToTheLastCompleteChunk) {
+// The publisher's samples of `topic` in a killed recorder's file: count, gaps, first seq.
+struct KilledFile {
+  mcap::ReadReport rep;
+  std::uint64_t first = 0, last = 0, n = 0, gaps = 0;
+};
+KilledFile read_killed(const std::string& file, const std::string& topic) {
+  KilledFile k;
+  mcap::McapReader r;
+  r.open(file);
+  EXPECT_FALSE(r.has_summary());
+  k.rep = r.read([&](const mcap::MessageView& m) {
+    tools::SampleHeaderView h;
+    if (m.channel->topic != topic || !tools::read_sample_header(m.data, m.size, h) || h.source != "dtr-test-publisher")
+      return true;
+    if (k.n == 0) k.first = h.seq;
+    if (k.n > 0 && h.seq != k.last + 1) ++k.gaps;
+    k.last = h.seq;
+    ++k.n;
+    return true;
+  });
+  return k;
+}
+
+TEST(RecordProcess, SurvivesKill9MidStreamWithoutAGap) {
   const int domain = test_domain(2);
   const std::string dir = temp_dir("record-kill");
   const std::string file = dir + "/cut.mcap";
@@ -108,31 +134,20 @@ TEST(RecordProcess, SurvivesKill9UpToTheLastCompleteChunk) {
   ASSERT_TRUE(rec.start(recorder_args(domain, file), dir + "/rec.out", dir + "/rec.err"));
   Child pub;
   ASSERT_TRUE(pub.start(publisher_args(domain, "dtr/ft/wrench", 4000, 500), dir + "/pub.out", dir + "/pub.err"));
-  // Kill the recorder mid-stream, once a few chunks (1 s each) are on disk.
-  ASSERT_TRUE(eventually(20, [&] { return file_size(file) > 60000; })) << rec.err();
+  // Kill the recorder mid-stream, a second or two into the publisher's 8 s.
+  ASSERT_TRUE(eventually(20, [&] { return file_exists(file); })) << rec.err();
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
   rec.signal(SIGKILL);
   EXPECT_EQ(rec.wait(10), 128 + SIGKILL);
   pub.signal(SIGINT);
   pub.wait(10);
 
-  mcap::McapReader r;
-  r.open(file);
-  EXPECT_FALSE(r.has_summary());
-  std::uint64_t first = 0, last = 0, n = 0, gaps = 0;
-  const mcap::ReadReport rep = r.read([&](const mcap::MessageView& m) {
-    tools::SampleHeaderView h;
-    if (!tools::read_sample_header(m.data, m.size, h) || h.source != "dtr-test-publisher") return true;
-    if (n == 0) first = h.seq;
-    if (n > 0 && h.seq != last + 1) ++gaps;
-    last = h.seq;
-    ++n;
-    return true;
-  });
-  EXPECT_TRUE(rep.truncated) << rep.problem;
-  EXPECT_FALSE(rep.corrupt) << rep.problem;
-  EXPECT_GT(n, 200u);
-  EXPECT_EQ(gaps, 0u);
-  EXPECT_EQ(first, 1u);
+  const KilledFile k = read_killed(file, "dtr/ft/wrench");
+  EXPECT_TRUE(k.rep.truncated) << k.rep.problem;
+  EXPECT_FALSE(k.rep.corrupt) << k.rep.problem;
+  EXPECT_GT(k.n, 200u);
+  EXPECT_EQ(k.gaps, 0u);
+  EXPECT_EQ(k.first, 1u);
 
   // The replayer says what happened and how far the file is good.
   std::string out, err;
@@ -148,8 +163,43 @@ TEST(RecordProcess, SurvivesKill9UpToTheLastCompleteChunk) {
   tools::Value v;
   std::string perr;
   ASSERT_TRUE(testing::parse_json(lines.back(), v, perr)) << perr;
-  // An independent stream reader reads exactly the same records before the cut.
-  EXPECT_EQ(v.find("stream.messages")->as_uint(), rep.messages) << lines.back();
+  // An independent stream reader reads the complete chunks; ours also the open one.
+  EXPECT_LE(v.find("stream.messages")->as_uint(), k.rep.messages) << lines.back();
+  EXPECT_GT(v.find("stream.messages")->as_uint(), 0u) << lines.back();
+}
+
+// Nothing the recorder took is lost to SIGKILL: with chunks that stay open for an hour, the
+// whole stream is in the chunk open at the kill, and every sample of it is in the file.
+TEST(RecordProcess, Kill9LosesNoSampleItReceived) {
+  const int domain = test_domain(5);
+  const std::string dir = temp_dir("record-kill-open");
+  std::string cfg = read_file(std::string(DTR_SOURCE_DIR) + "/config/record.yaml");
+  const std::size_t at = cfg.find("chunk_max_duration_s: 0.1");
+  ASSERT_NE(at, std::string::npos);
+  cfg.replace(at, std::string("chunk_max_duration_s: 0.1").size(), "chunk_max_duration_s: 3600");
+  std::ofstream(dir + "/record.yaml") << cfg;
+  const std::string file = dir + "/open.mcap";
+  Child rec;
+  ASSERT_TRUE(rec.start(recorder_args(domain, file, {"--config", dir + "/record.yaml"}), dir + "/rec.out",
+                        dir + "/rec.err"));
+  // Reliable (dtr/lesson/figure: dtr_events), so the recorder receives every sample.
+  const int count = 1500;
+  Child pub;
+  ASSERT_TRUE(pub.start(publisher_args(domain, "dtr/lesson/figure", count, 1000), dir + "/pub.out", dir + "/pub.err"));
+  EXPECT_EQ(pub.wait(60), 0) << pub.err();
+  EXPECT_NE(pub.out().find("dtr/lesson/figure " + std::to_string(count)), std::string::npos) << pub.out();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  rec.signal(SIGKILL);
+  EXPECT_EQ(rec.wait(10), 128 + SIGKILL);
+
+  const KilledFile k = read_killed(file, "dtr/lesson/figure");
+  EXPECT_TRUE(k.rep.truncated) << k.rep.problem;
+  EXPECT_FALSE(k.rep.corrupt) << k.rep.problem;
+  EXPECT_NE(k.rep.problem.find("that the writer had open"), std::string::npos) << k.rep.problem;
+  EXPECT_EQ(k.n, static_cast<std::uint64_t>(count));
+  EXPECT_EQ(k.first, 1u);
+  EXPECT_EQ(k.last, static_cast<std::uint64_t>(count));
+  EXPECT_EQ(k.gaps, 0u);
 }
 
 TEST(RecordProcess, SplitsByDurationAndFiltersTopics) {

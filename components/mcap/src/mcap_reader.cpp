@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cinttypes>
 #include <cstring>
@@ -396,6 +397,12 @@ ReadReport McapReader::read(const std::function<bool(const MessageView&)>& on_me
     const std::uint8_t code = pr.u8();
     const std::uint64_t len = pr.u64();
     const std::uint64_t avail = size_ - pos - kRecordPrefix;
+    if (code == 0 && len == 0) {
+      // Opcode 0 is no record: the space a mapped writer reserved ahead and did not fill.
+      fail(true, "truncated " + at_byte(pos) + ": zeros from here on (space the writer reserved; it did "
+                 "not finish, e.g. it was killed); read up to the last complete record");
+      break;
+    }
     if (code == op(Opcode::chunk) && len == kOpenChunkLength) {
       // The chunk a writer streamed into the file (McapWriter::commit) and never closed: it
       // was killed. Its records up to the last complete one are what it had committed.
@@ -404,7 +411,23 @@ ReadReport McapReader::read(const std::function<bool(const MessageView&)>& on_me
                         " bytes, more than the reader's maximum of " + std::to_string(options.max_chunk_bytes));
         break;
       }
-      if (!read_at(pos + kRecordPrefix, static_cast<std::size_t>(avail), record_)) {
+      // The header first (a mapped writer's file goes on with reserved zeros: read only the
+      // committed bytes its records length counts).
+      std::size_t want = static_cast<std::size_t>(avail);
+      if (read_at(pos + kRecordPrefix, std::min<std::size_t>(want, 4096), record_)) {
+        ByteReader h(record_.data(), record_.size());
+        h.u64();
+        h.u64();
+        h.u64();
+        h.u32();
+        h.string();
+        const std::uint64_t committed = h.u64();
+        const std::size_t head = record_.size() - h.remaining();
+        if (!h.failed() && committed != kOpenChunkLength && committed < avail - head) {
+          want = head + static_cast<std::size_t>(committed);
+        }
+      }
+      if (!read_at(pos + kRecordPrefix, want, record_)) {
         fail(true, "read error " + at_byte(pos));
         break;
       }
@@ -419,11 +442,13 @@ ReadReport McapReader::read(const std::function<bool(const MessageView&)>& on_me
         fail(true, "truncated " + at_byte(pos) + ": the file ends inside the header of the chunk the writer had open");
         break;
       }
-      if (usize != kOpenChunkLength || rlen != kOpenChunkLength) {
-        fail(false, "malformed Chunk record " + at_byte(pos) + " (open length, closed records length)");
+      if (usize != kOpenChunkLength) {
+        fail(false, "malformed Chunk record " + at_byte(pos) + " (open length, closed uncompressed size)");
         break;
       }
-      const std::string err = codec_.decompress_prefix(compression, b.position(), b.remaining(), chunk_,
+      // A mapped writer's records length counts the bytes it committed (zeros follow).
+      const std::size_t body = rlen < b.remaining() ? static_cast<std::size_t>(rlen) : b.remaining();
+      const std::string err = codec_.decompress_prefix(compression, b.position(), body, chunk_,
                                                        options.max_chunk_bytes);
       ++rep.chunks;
       ByteReader inner(chunk_.data(), chunk_.size());

@@ -1,7 +1,11 @@
 #include "dtr/mcap/mcap_writer.hpp"
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
 
 #include <cerrno>
 #include <cstring>
@@ -11,15 +15,17 @@
 namespace dtr::mcap {
 namespace {
 constexpr std::uint8_t op(Opcode o) { return static_cast<std::uint8_t>(o); }
+constexpr std::uint64_t kMapWindow = 4u << 20;  // mapped writer: reserved and mapped at a time
 }  // namespace
 
 McapWriter::~McapWriter() {
   if (is_open()) close();
+  unmap();
 }
 
 void McapWriter::open(const std::string& path, const WriterOptions& options) {
   if (is_open()) throw McapError(path_ + ": writer already open");
-  const int flags = O_WRONLY | O_CREAT | O_CLOEXEC | (options.exclusive ? O_EXCL : O_TRUNC);
+  const int flags = (options.mapped ? O_RDWR : O_WRONLY) | O_CREAT | O_CLOEXEC | (options.exclusive ? O_EXCL : O_TRUNC);
   const int fd = ::open(path.c_str(), flags, 0644);
   if (fd < 0) {
     const int err = errno;
@@ -57,14 +63,54 @@ void McapWriter::open(const std::string& path, const WriterOptions& options) {
 
 bool McapWriter::fail(const std::string& what) {
   error_ = path_ + ": " + what;
-  if (fd_ >= 0) ::close(fd_);
+  unmap();
+  if (fd_ >= 0) {
+    if (options_.mapped && ::ftruncate(fd_, static_cast<off_t>(offset_)) != 0) {
+      // The reserved zeros stay; readers take them as the end of the data.
+    }
+    ::close(fd_);
+  }
   fd_ = -1;
   return false;
+}
+
+void McapWriter::unmap() noexcept {
+  if (map_ != nullptr) ::munmap(map_, kMapWindow);
+  map_ = nullptr;
+}
+
+bool McapWriter::map_at(std::uint64_t at) {
+  unmap();
+  const std::uint64_t start = at - at % kMapWindow;
+  // The blocks first: a store into a hole of a shared mapping that the disk cannot hold
+  // raises SIGBUS; posix_fallocate says ENOSPC instead.
+  if (const int e = ::posix_fallocate(fd_, static_cast<off_t>(start), static_cast<off_t>(kMapWindow)); e != 0) {
+    return fail("cannot reserve " + std::to_string(kMapWindow >> 20) + " MiB at byte " + std::to_string(start) +
+                ": " + std::strerror(e));
+  }
+  void* p = ::mmap(nullptr, kMapWindow, PROT_READ | PROT_WRITE, MAP_SHARED, fd_, static_cast<off_t>(start));
+  if (p == MAP_FAILED) return fail(std::string("mmap failed: ") + std::strerror(errno));
+  map_ = static_cast<std::uint8_t*>(p);
+  map_start_ = start;
+  return true;
 }
 
 bool McapWriter::write_file(const std::uint8_t* data, std::size_t size, bool data_section) {
   if (fd_ < 0) return false;
   if (data_section) data_crc_.update(data, size);
+  if (options_.mapped) {
+    std::size_t done = 0;
+    while (done < size) {
+      if (map_ == nullptr || offset_ < map_start_ || offset_ >= map_start_ + kMapWindow) {
+        if (!map_at(offset_)) return false;
+      }
+      const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(size - done, map_start_ + kMapWindow - offset_));
+      std::memcpy(map_ + (offset_ - map_start_), data + done, n);
+      done += n;
+      offset_ += n;
+    }
+    return true;
+  }
   std::size_t done = 0;
   while (done < size) {
     const ssize_t n = ::write(fd_, data + done, size - done);
@@ -80,6 +126,11 @@ bool McapWriter::write_file(const std::uint8_t* data, std::size_t size, bool dat
 
 bool McapWriter::pwrite_file(const std::uint8_t* data, std::size_t size, std::uint64_t at) {
   if (fd_ < 0) return false;
+  if (map_ != nullptr && at >= map_start_ && at + size <= map_start_ + kMapWindow) {
+    std::memcpy(map_ + (at - map_start_), data, size);
+    return true;
+  }
+  // Elsewhere (an earlier window): pwrite(2) and the mapping share the page cache.
   std::size_t done = 0;
   while (done < size) {
     const ssize_t n = ::pwrite(fd_, data + done, size - done, static_cast<off_t>(at + done));
@@ -251,6 +302,14 @@ bool McapWriter::commit() {
   stream_body_crc_.update(body, body_size);
   stream_body_ += body_size;
   if (!write_file(body, body_size, false)) return false;
+  if (options_.mapped) {
+    // The open chunk's records length says how many body bytes are committed (the reserved
+    // zeros after them are not the chunk's); its record length stays kOpenChunkLength.
+    std::atomic_signal_fence(std::memory_order_seq_cst);  // the body before the length
+    std::uint8_t le[8];
+    for (int i = 0; i < 8; ++i) le[i] = static_cast<std::uint8_t>(stream_body_ >> (8 * i));
+    if (!pwrite_file(le, sizeof le, stream_offset_ + stream_header_size_ - 8)) return false;
+  }
   chunk_.clear();
   return true;
 }
@@ -531,6 +590,10 @@ bool McapWriter::close() {
   s.u32(Crc32::of(summary.data(), summary.size()));
   s.bytes(kMagic, sizeof(kMagic));
   if (!write_file(summary.data(), summary.size(), false)) return false;
+  if (options_.mapped) {
+    unmap();
+    if (::ftruncate(fd_, static_cast<off_t>(offset_)) != 0) return fail(std::string("cannot cut the reserved space: ") + std::strerror(errno));
+  }
   if (::close(fd_) != 0) {
     fd_ = -1;
     error_ = path_ + ": close failed: " + std::strerror(errno);

@@ -2,16 +2,23 @@
 
 namespace dtr::record {
 
-void LossCounter::add(const std::string& topic, std::string_view source, std::uint64_t seq,
-                      std::size_t bytes) {
-  TopicCounts& c = topics_[topic];
+LossCounter::Topic& LossCounter::topic(const std::string& name) {
+  auto it = writers_.find(name);
+  if (it == writers_.end()) {
+    it = writers_.emplace(name, Topic{}).first;
+    it->second.counts = &topics_[name];
+  }
+  return it->second;
+}
+
+const TopicCounts& LossCounter::add(Topic& t, std::string_view source, std::uint64_t seq, std::size_t bytes) {
+  TopicCounts& c = *t.counts;
   ++c.received;
   c.bytes += bytes;
-  auto key = std::make_pair(topic, std::string(source));
-  auto it = last_.find(key);
-  if (it == last_.end()) {
-    last_.emplace(std::move(key), seq);
-    return;
+  auto it = t.last.find(source);
+  if (it == t.last.end()) {
+    t.last.emplace(std::string(source), seq);
+    return c;
   }
   if (seq > it->second) {
     c.lost += seq - it->second - 1;
@@ -19,6 +26,12 @@ void LossCounter::add(const std::string& topic, std::string_view source, std::ui
     ++c.restarts;  // duplicate or a restarted writer
   }
   it->second = seq;
+  return c;
+}
+
+const TopicCounts& LossCounter::add(const std::string& name, std::string_view source, std::uint64_t seq,
+                                    std::size_t bytes) {
+  return add(topic(name), source, seq, bytes);
 }
 
 TopicCounts LossCounter::total() const noexcept {

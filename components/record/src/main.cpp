@@ -102,6 +102,7 @@ class RecordNode : public Component {
     ro.writer.chunk_size = cfg_.chunk_size_kb * 1024;
     ro.writer.max_chunk_duration_ns = static_cast<std::uint64_t>(cfg_.chunk_max_duration_s * 1e9);
     ro.writer.library = "dtr-record 0.1";
+    ro.writer.mapped = true;  // a commit per batch is a memcpy into the page cache, no system call
     ro.split_bytes = static_cast<std::uint64_t>(cfg_.split_size_mb * 1e6);
     ro.split_duration_ns = static_cast<std::uint64_t>(cfg_.split_duration_s * 1e9);
     for (const auto& path : o_.attach) {
@@ -177,8 +178,11 @@ class RecordNode : public Component {
       }
     }
     progress.finish();
-    // Drain what is already here before closing.
-    while (error_.empty() && loop_.spin_once(std::chrono::milliseconds(0)) > 0) {
+    // Drain what is already here before closing, for at most 0.5 s: while the robot runs a
+    // round always finds new samples, and an unbounded drain never let the recorder stop
+    // (--duration or SIGINT) before the traffic did.
+    const std::int64_t drain_end = wall_time_ns() + 500'000'000;
+    while (error_.empty() && wall_time_ns() < drain_end && loop_.spin_once(std::chrono::milliseconds(0)) > 0) {
       if (!recording_->commit()) error_ = recording_->error();
     }
     if (!error_.empty()) {
@@ -219,6 +223,7 @@ class RecordNode : public Component {
     mcap::StringMap metadata;
     fdds::DataReader* reader;
     ChannelSpec channel;  // built once: the schema text is not copied per sample
+    LossCounter::Topic* counts;
   };
 
   void subscribe(const std::string& topic, const TypeInfo& type, const tools::DiscoveredEndpoint* writer) {
@@ -247,6 +252,7 @@ class RecordNode : public Component {
     for (const auto& [k, v] : qos.to_metadata()) s->metadata[k] = v;
     s->metadata["dds.type"] = type.name;
     s->channel = ChannelSpec{topic, type.name, type.schema, s->metadata};
+    s->counts = &counts_.topic(topic);
     s->reader = participant_->create_raw_reader(topic, type, q);
     Sub* raw = s.get();
     subs_.push_back(std::move(s));
@@ -287,12 +293,10 @@ class RecordNode : public Component {
                         });
     }
     tools::SampleHeaderView h;
-    if (tools::read_sample_header(sample.bytes.data(), sample.bytes.size(), h)) {
-      counts_.add(s.topic, h.source, h.seq, sample.bytes.size());
-    } else {
-      counts_.add(s.topic, "", 0, sample.bytes.size());
-    }
-    const std::uint32_t seq = static_cast<std::uint32_t>(counts_.topics().at(s.topic).received);
+    const bool has_header = tools::read_sample_header(sample.bytes.data(), sample.bytes.size(), h);
+    const TopicCounts& c = counts_.add(*s.counts, has_header ? h.source : std::string_view(),
+                                       has_header ? h.seq : 0, sample.bytes.size());
+    const std::uint32_t seq = static_cast<std::uint32_t>(c.received);
     if (!recording_->add(s.channel, log, pub, seq, sample.bytes.data(), sample.bytes.size())) {
       error_ = recording_->error();
     }

@@ -63,6 +63,7 @@ bool Recording::open_next(std::uint64_t now_ns) {
   }
   files_.push_back(path);
   channels_.clear();
+  cache_.clear();
   topic_file_.clear();
   file_start_ns_ = now_ns;
   file_has_message_ = false;
@@ -110,22 +111,27 @@ bool Recording::add(const ChannelSpec& ch, std::uint64_t log_time_ns, std::uint6
        (options_.split_duration_ns > 0 && log_time_ns >= file_start_ns_ + options_.split_duration_ns))) {
     if (!finish_file() || !open_next(log_time_ns)) return false;
   }
-  auto it = channels_.find(ch.topic);
-  if (it == channels_.end()) {
-    const std::uint16_t schema = writer_.add_schema(ch.type_name, "omgidl", ch.schema);
-    it = channels_.emplace(ch.topic, writer_.add_channel(schema, ch.topic, "cdr", ch.metadata)).first;
+  auto cached = cache_.find(&ch);
+  if (cached == cache_.end() || cached->second.topic != ch.topic) {
+    auto it = channels_.find(ch.topic);
+    if (it == channels_.end()) {
+      const std::uint16_t schema = writer_.add_schema(ch.type_name, "omgidl", ch.schema);
+      it = channels_.emplace(ch.topic, writer_.add_channel(schema, ch.topic, "cdr", ch.metadata)).first;
+    }
+    cached = cache_.insert_or_assign(&ch, Cached{ch.topic, it->second, &topic_file_[ch.topic], &topic_total_[ch.topic]}).first;
   }
+  const Cached& c = cached->second;
   if (!file_has_message_) {
     file_has_message_ = true;
     if (options_.split_duration_ns > 0) file_start_ns_ = log_time_ns;
   }
-  if (!writer_.write_message(it->second, sequence, log_time_ns, publish_time_ns, data, size)) {
+  if (!writer_.write_message(c.id, sequence, log_time_ns, publish_time_ns, data, size)) {
     error_ = writer_.error();
     return false;
   }
   ++messages_;
-  ++topic_file_[ch.topic];
-  ++topic_total_[ch.topic];
+  ++*c.file_count;
+  ++*c.total;
   return true;
 }
 

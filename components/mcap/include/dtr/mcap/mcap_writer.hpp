@@ -33,6 +33,11 @@ struct WriterOptions {
   std::string profile;                       // Header.profile ("" = none)
   std::string library = "dtr-mcap 0.1";      // Header.library
   bool exclusive = false;                    // open() refuses an existing file (O_EXCL: never truncates)
+  // Write through a shared mapping of space reserved ahead (posix_fallocate, 4 MiB at a
+  // time) instead of write(2): a commit is a memcpy into the page cache, no system call.
+  // The file is cut to its size when it closes; a killed writer leaves the reserved rest
+  // as zeros, which McapReader reads as the end of the data.
+  bool mapped = false;
 };
 
 class McapWriter {
@@ -88,6 +93,8 @@ class McapWriter {
  private:
   bool write_file(const std::uint8_t* data, std::size_t size, bool data_section = true);
   bool pwrite_file(const std::uint8_t* data, std::size_t size, std::uint64_t at);
+  bool map_at(std::uint64_t at);
+  void unmap() noexcept;
   bool flush_streamed_chunk();
   void append_chunk_header(std::vector<std::uint8_t>& out, std::uint64_t start, std::uint64_t end,
                            std::uint64_t uncompressed, std::uint32_t crc, const std::string& field,
@@ -97,6 +104,8 @@ class McapWriter {
   void append_channel(const Channel& c, std::vector<std::uint8_t>& out) const;
 
   int fd_ = -1;
+  std::uint8_t* map_ = nullptr;  // options_.mapped: the window [map_start_, map_start_ + kMapWindow)
+  std::uint64_t map_start_ = 0;
   std::string path_;
   WriterOptions options_;
   std::string error_;

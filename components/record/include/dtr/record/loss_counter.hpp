@@ -19,13 +19,22 @@ struct TopicCounts {
 
 class LossCounter {
  public:
-  void add(const std::string& topic, std::string_view source, std::uint64_t seq, std::size_t bytes);
+  // One topic's counts and its writers' last sequence numbers. topic() finds or makes it
+  // once (the recorder keeps it per reader, std::map nodes never move), so add() through it
+  // costs no topic lookup and no string copy per sample.
+  struct Topic {
+    TopicCounts* counts = nullptr;
+    std::map<std::string, std::uint64_t, std::less<>> last;  // source -> seq
+  };
+  Topic& topic(const std::string& name);
+  const TopicCounts& add(Topic& topic, std::string_view source, std::uint64_t seq, std::size_t bytes);
+  const TopicCounts& add(const std::string& topic, std::string_view source, std::uint64_t seq, std::size_t bytes);
   const std::map<std::string, TopicCounts>& topics() const noexcept { return topics_; }
   TopicCounts total() const noexcept;
 
  private:
   std::map<std::string, TopicCounts> topics_;
-  std::map<std::pair<std::string, std::string>, std::uint64_t> last_;  // (topic, source) -> seq
+  std::map<std::string, Topic> writers_;
 };
 
 }  // namespace dtr::record

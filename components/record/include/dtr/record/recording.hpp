@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "dtr/mcap/mcap_writer.hpp"
@@ -78,6 +79,16 @@ class Recording {
   mcap::McapWriter writer_;
   std::vector<std::string> files_;
   std::map<std::string, std::uint16_t> channels_;   // topic -> id in the current file
+  // Per ChannelSpec (the recorder's are built once per reader): the channel of the current
+  // file and its counters, so add() makes no topic lookups. Checked against the topic (a
+  // caller's temporary ChannelSpec may reuse an address); cleared with each new file.
+  struct Cached {
+    std::string topic;
+    std::uint16_t id = 0;
+    std::uint64_t* file_count = nullptr;
+    std::uint64_t* total = nullptr;
+  };
+  std::unordered_map<const ChannelSpec*, Cached> cache_;
   std::map<std::string, std::uint64_t> topic_file_; // per-topic counts, current file
   std::map<std::string, std::uint64_t> topic_total_;
   std::size_t next_index_ = 0;   // number of the next numbered file
