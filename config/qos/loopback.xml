@@ -180,6 +180,28 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
+    <!-- dtr_latched with a history (the coach's gains and feedback): a reader that matches a
+         restarted writer late (the recorder) still gets its first samples, not only the last;
+         readers that want the latest take it from the end. Not for the stop topics: a restarted
+         component must not replay old stop requests. -->
+    <data_writer profile_name="dtr_latched_history">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="dtr_latched_history">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
     <!-- Lesson events: every beat matters, reliable with a deeper history. -->
     <data_writer profile_name="dtr_events">
       <qos>

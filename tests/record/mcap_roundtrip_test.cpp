@@ -11,6 +11,7 @@
 #include "dtr/mcap/crc32.hpp"
 #include "dtr/mcap/mcap_reader.hpp"
 #include "dtr/mcap/mcap_writer.hpp"
+#include "dtr/mcap/recording_set.hpp"
 #include "tool_test_support.hpp"
 
 namespace dtr::mcap {
@@ -227,6 +228,42 @@ TEST(Crc32, KnownValues) {
   parts.update(big.data(), 33333);
   parts.update(big.data() + 33333, big.size() - 33333);
   EXPECT_EQ(parts.value(), Crc32::of(big.data(), big.size()));
+}
+
+// A restarted recorder receives the writers' latched history again (transient local): the
+// merged set (dtr-replay's input) holds each such sample once; other channels are left alone.
+TEST(RecordingSet, MergeWritesALatchedSampleThatTwoFilesHoldOnce) {
+  const std::string dir = dtr::testing::temp_dir("mcap-merge");
+  auto file = [&](const std::string& name, const std::vector<std::uint64_t>& latched_times) {
+    McapWriter w;
+    WriterOptions o;
+    w.open(dir + "/" + name, o);
+    const auto s = w.add_schema("S", "omgidl", "struct S { long x; };");
+    const auto tl = w.add_channel(s, "dtr/coach/gains", "cdr", {{"dds.qos.durability", "transient_local"}});
+    const auto vo = w.add_channel(s, "dtr/ft/wrench", "cdr", {{"dds.qos.durability", "volatile"}});
+    const std::uint8_t b[8] = {0, 1, 0, 0, 7, 7, 7, 7};
+    for (const std::uint64_t t : latched_times) EXPECT_TRUE(w.write_message(tl, 1, t + 1, t, b, sizeof b));
+    EXPECT_TRUE(w.write_message(vo, 1, 100, 50, b, sizeof b));  // the same bytes and time in both files
+    EXPECT_TRUE(w.close());
+    return dir + "/" + name;
+  };
+  const std::string a = file("set.mcap", {10, 20});
+  const std::string b = file("set_001.mcap", {20, 30});  // 20: the latched sample again
+  const MergeReport rep = merge_recording_set({a, b}, dir + "/merged.mcap");
+  EXPECT_EQ(rep.duplicates, 1u);
+  EXPECT_EQ(rep.messages, 5u);
+  EXPECT_TRUE(rep.problems.empty());
+  McapReader r;
+  r.open(dir + "/merged.mcap");
+  std::vector<std::uint64_t> gains;
+  std::size_t wrench = 0;
+  EXPECT_TRUE(r.read([&](const MessageView& m) {
+                 if (m.channel->topic == "dtr/coach/gains") gains.push_back(m.publish_time);
+                 if (m.channel->topic == "dtr/ft/wrench") ++wrench;
+                 return true;
+               }).ok());
+  EXPECT_EQ(gains, (std::vector<std::uint64_t>{10, 20, 30}));
+  EXPECT_EQ(wrench, 2u);
 }
 
 }  // namespace

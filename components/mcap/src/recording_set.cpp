@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
 #include <tuple>
+
+#include "dtr/mcap/crc32.hpp"
 
 #include "dtr/mcap/mcap_reader.hpp"
 #include "dtr/mcap/mcap_writer.hpp"
@@ -81,6 +84,8 @@ MergeReport merge_recording_set(const std::vector<std::string>& files, const std
   w.open(out, wo);
   std::map<std::tuple<std::string, std::string, std::string, std::string>, std::uint16_t> channels;
   bool first = true;
+  // (topic, publish time, size, CRC) of every transient-local message written so far.
+  std::set<std::tuple<std::string, std::uint64_t, std::size_t, std::uint32_t>> latched;
   for (const std::string& f : files) {
     McapReader r;
     try {
@@ -100,6 +105,12 @@ MergeReport merge_recording_set(const std::vector<std::string>& files, const std
     std::string error;
     const ReadReport rr = r.read([&](const MessageView& m) {
       if (m.channel == nullptr) return true;
+      const auto dur = m.channel->metadata.find("dds.qos.durability");
+      if (dur != m.channel->metadata.end() && dur->second == "transient_local" &&
+          !latched.emplace(m.channel->topic, m.publish_time, m.size, Crc32::of(m.data, m.size)).second) {
+        ++rep.duplicates;
+        return true;
+      }
       const auto sit = r.schemas().find(m.channel->schema_id);
       const std::string sname = sit == r.schemas().end() ? std::string() : sit->second.name;
       const auto key = std::make_tuple(m.channel->topic, sname, m.channel->message_encoding,

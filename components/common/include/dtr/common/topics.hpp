@@ -17,8 +17,10 @@ inline constexpr TopicSpec kLaserScan{"dtr/laser/scan", "dtr_stream"};
 inline constexpr TopicSpec kLegTracks{"dtr/legs", "dtr_stream_100ms"};
 inline constexpr TopicSpec kCoupleState{"dtr/couple/state", "dtr_stream"};
 inline constexpr TopicSpec kFigureEvent{"dtr/lesson/figure", "dtr_events"};
-inline constexpr TopicSpec kGains{"dtr/coach/gains", "dtr_latched"};
-inline constexpr TopicSpec kFeedback{"dtr/coach/feedback", "dtr_latched"};
+// The coach's latched outputs keep a history of 8: a recorder that matches a restarted coach
+// late still gets its first samples (docs/fault-matrix.md kill_coach).
+inline constexpr TopicSpec kGains{"dtr/coach/gains", "dtr_latched_history"};
+inline constexpr TopicSpec kFeedback{"dtr/coach/feedback", "dtr_latched_history"};
 inline constexpr TopicSpec kStop{"dtr/safety/stop", "dtr_latched"};
 inline constexpr TopicSpec kHealth{"dtr/health", "dtr_health"};
 inline constexpr TopicSpec kSimTruth{"dtr/sim/truth", "dtr_stream"};

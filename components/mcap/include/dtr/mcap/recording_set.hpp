@@ -28,12 +28,16 @@ std::vector<std::string> recording_set_paths(const std::string& output);
 
 struct MergeReport {
   std::uint64_t messages = 0;
+  // Samples of transient-local channels a later file holds again (a restarted recorder
+  // receives the writers' latched history once more): written once.
+  std::uint64_t duplicates = 0;
   std::vector<std::string> problems;  // damaged files, read up to their last good record
 };
 
 // Writes the messages of `files` in order into one MCAP file `out` (uncompressed): one channel
 // per (topic, schema, encoding), the original log and publish times and sequences, the
-// attachments and metadata of the first file. For readers that take one file (dtr-replay's
+// attachments and metadata of the first file; a transient-local channel's message that an
+// earlier file holds (same topic, publish time and bytes) is not written again. For readers that take one file (dtr-replay's
 // playback and --regression read a recording set through it). Throws McapError when `out`
 // cannot be written.
 MergeReport merge_recording_set(const std::vector<std::string>& files, const std::string& out);
