@@ -2,7 +2,8 @@
 // recording): MB/s and messages/s written and read back, compression ratio, per
 // compression and per commit pattern (dtr-record commits each batch it takes, so a SIGKILL
 // loses none of it: "1ms" commits what is due in each 1 ms step, "msg" every message alone,
-// the worst case; "never" writes each 0.1 s chunk whole). The recorder's file side, no DDS.
+// the worst case; "never" writes each 0.1 s chunk whole; "wal" also copies each record into
+// the mapped PATH.wal as dtr-record does). The recorder's file side, no DDS.
 //   bench_mcap_writer [SECONDS_OF_LESSON]
 #include <chrono>
 #include <cstdio>
@@ -40,7 +41,7 @@ int main(int argc, char** argv) {
   std::printf("%-6s %-6s %10s %10s %12s %10s %10s %12s %8s\n", "codec", "commit", "messages", "MB_in", "write_MB/s", "write_kmsg/s",
               "file_MB", "read_MB/s", "ratio");
   for (mcap::Compression c : {mcap::Compression::none, mcap::Compression::lz4, mcap::Compression::zstd})
-  for (const char* commit : {"never", "1ms", "msg"}) {
+  for (const char* commit : {"never", "wal", "1ms", "msg"}) {
     char path[] = "/tmp/dtr-bench-mcap-XXXXXX";
     const int fd = mkstemp(path);
     close(fd);
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
     o.output = path;
     o.writer.compression = c;
     o.writer.max_chunk_duration_ns = 100000000ull;  // config/record.yaml chunk_max_duration_s
+    o.writer.wal = commit[0] == 'w';  // what dtr-record does: each record into PATH.wal
     record::Recording rec(o);
     rec.open(0);
     std::uint64_t n = 0, bytes = 0;

@@ -196,8 +196,18 @@ TEST(McapRecovery, AWriterThatNeverClosedLeavesItsFlushedChunks) {
 // kernel holds every committed byte, including the chunk still open, and the reader gets
 // every committed message back. Read while the writer is open (the kernel's view after a
 // kill), after every commit, and cut inside the last write(2) (a kill during the write).
-// (compression, mapped): written with write(2) or through the mapping of reserved space.
-class McapStreamRecovery : public ::testing::TestWithParam<std::tuple<Compression, bool>> {};
+// (compression, mode): 0 commit() with write(2), 1 commit() through the mapping of reserved
+// space, 2 no commit but the log PATH.wal (what dtr-record does).
+class McapStreamRecovery : public ::testing::TestWithParam<std::tuple<Compression, int>> {};
+
+// The first `n` bytes of a file (the log is megabytes of reserved space).
+std::string read_prefix(const std::string& path, std::size_t n) {
+  std::ifstream in(path, std::ios::binary);
+  std::string s(n, '\0');
+  in.read(s.data(), static_cast<std::streamsize>(n));
+  s.resize(static_cast<std::size_t>(in.gcount()));
+  return s;
+}
 
 TEST_P(McapStreamRecovery, EveryCommittedMessageSurvivesAKillAtAnyPoint) {
   const std::string dir = testing::temp_dir("mcap-stream");
@@ -205,7 +215,9 @@ TEST_P(McapStreamRecovery, EveryCommittedMessageSurvivesAKillAtAnyPoint) {
   McapWriter w;
   WriterOptions o;
   o.compression = std::get<0>(GetParam());
-  o.mapped = std::get<1>(GetParam());
+  const int mode = std::get<1>(GetParam());
+  o.mapped = mode == 1;
+  o.wal = mode == 2;
   o.chunk_size = 4096;  // a chunk closes every 30-40 messages
   o.max_chunk_duration_ns = 0;
   w.open(path, o);
@@ -232,8 +244,19 @@ TEST_P(McapStreamRecovery, EveryCommittedMessageSurvivesAKillAtAnyPoint) {
     SCOPED_TRACE("message " + std::to_string(i));
     for (std::size_t k = 0; k < p.size(); ++k) p[k] = static_cast<std::uint8_t>(i + k);
     const std::uint32_t chunks = w.statistics().chunk_count;
+    // The log as it was before this message (for the kill between a chunk and the log's reset).
+    std::string wal_before;
+    if (mode == 2) {
+      const std::string h = read_prefix(path + ".wal", kWalHeader);
+      ASSERT_EQ(h.size(), kWalHeader);
+      std::uint64_t len = 0;
+      std::memcpy(&len, h.data() + 16, 8);
+      wal_before = read_prefix(path + ".wal", kWalHeader + len);
+    }
     ASSERT_TRUE(w.write_message(ch, i, 100 + i, 100 + i, p.data(), p.size()));
-    ASSERT_TRUE(w.commit()) << w.error();
+    if (mode != 2) {
+      ASSERT_TRUE(w.commit()) << w.error();
+    }
     // A chunk that closed here got its header written over after its last bytes: a cut of
     // today's bytes before that point is not a state the file ever was in.
     const bool closed_one = w.statistics().chunk_count != chunks;
@@ -242,7 +265,19 @@ TEST_P(McapStreamRecovery, EveryCommittedMessageSurvivesAKillAtAnyPoint) {
     EXPECT_TRUE(rep.truncated) << rep.problem;
     EXPECT_FALSE(rep.corrupt) << rep.problem;
     if (rep.problem.find("that the writer had open") != std::string::npos) ++open_chunk_reads;
-    if (i % 7 == 3 && !closed_one) {
+    if (mode == 2 && closed_one) {
+      // Killed after the chunk was written, before the log was reset: the log is stale (its
+      // records are the chunk's) and must not be read twice.
+      const std::string now = testing::read_file(path + ".wal");
+      std::string stale = now;
+      stale.replace(0, wal_before.size(), wal_before);
+      std::ofstream(path + ".wal", std::ios::binary | std::ios::trunc) << stale;
+      ReadReport sr;
+      EXPECT_EQ(read(path, sr), i + 1u);
+      EXPECT_EQ(sr.wal_records, 0u);
+      std::ofstream(path + ".wal", std::ios::binary | std::ios::trunc) << now;
+    }
+    if (mode != 2 && i % 7 == 3 && !closed_one) {
       // Killed inside the write of message i: every earlier message, and i or not.
       const std::string bytes = testing::read_file(path).substr(0, w.file_offset());
       if (o.mapped) {
@@ -273,14 +308,16 @@ TEST_P(McapStreamRecovery, EveryCommittedMessageSurvivesAKillAtAnyPoint) {
   EXPECT_EQ(r.summary_statistics().message_count, 300u);
   EXPECT_GT(r.chunk_indexes().size(), 5u);
   EXPECT_EQ(static_cast<std::uint64_t>(testing::file_size(path)), w.file_offset());  // no reserved space left
+  EXPECT_FALSE(testing::file_exists(path + ".wal"));  // a closed file needs no log
 }
 
 INSTANTIATE_TEST_SUITE_P(Compressions, McapStreamRecovery,
                          ::testing::Combine(::testing::Values(Compression::none, Compression::lz4, Compression::zstd),
-                                            ::testing::Bool()),
+                                            ::testing::Values(0, 1, 2)),
                          [](const auto& info) {
+                           const int m = std::get<1>(info.param);
                            return std::string(compression_name(std::get<0>(info.param))) +
-                                  (std::get<1>(info.param) ? "_mapped" : "_write");
+                                  (m == 0 ? "_write" : m == 1 ? "_mapped" : "_wal");
                          });
 
 // issue 18: a chunk of a few bytes that claims 4 GiB uncompressed. The reader used to size

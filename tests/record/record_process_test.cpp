@@ -196,7 +196,7 @@ TEST(RecordProcess, Kill9LosesNoSampleItReceived) {
   EXPECT_TRUE(k.rep.truncated) << k.rep.problem;
   EXPECT_FALSE(k.rep.corrupt) << k.rep.problem;
   EXPECT_NE(k.rep.problem.find("that the writer had open"), std::string::npos) << k.rep.problem;
-  EXPECT_EQ(k.n, static_cast<std::uint64_t>(count));
+  EXPECT_EQ(k.n, static_cast<std::uint64_t>(count)) << k.rep.problem << "\n" << rec.err() << pub.err();
   EXPECT_EQ(k.first, 1u);
   EXPECT_EQ(k.last, static_cast<std::uint64_t>(count));
   EXPECT_EQ(k.gaps, 0u);

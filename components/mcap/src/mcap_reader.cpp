@@ -311,6 +311,7 @@ ReadReport McapReader::read(const std::function<bool(const MessageView&)>& on_me
   }
   std::uint64_t pos = data_start_;
   rep.good_bytes = pos;
+  bool open_chunk_read = false;
   auto fail = [&](bool truncated, const std::string& what) {
     (truncated ? rep.truncated : rep.corrupt) = true;
     rep.problem = path_ + ": " + what;
@@ -450,6 +451,7 @@ ReadReport McapReader::read(const std::function<bool(const MessageView&)>& on_me
       const std::size_t body = rlen < b.remaining() ? static_cast<std::size_t>(rlen) : b.remaining();
       const std::string err = codec_.decompress_prefix(compression, b.position(), body, chunk_,
                                                        options.max_chunk_bytes);
+      open_chunk_read = true;
       ++rep.chunks;
       ByteReader inner(chunk_.data(), chunk_.size());
       std::uint64_t records = 0;
@@ -652,7 +654,50 @@ ReadReport McapReader::read(const std::function<bool(const MessageView&)>& on_me
     pos = body_at + len;
     rep.good_bytes = pos;
   }
+  if (rep.truncated && !rep.corrupt && !rep.stopped && !open_chunk_read) read_wal(rep, handle);
   return rep;
+}
+
+template <typename Handle>
+void McapReader::read_wal(ReadReport& rep, Handle& handle) {
+  // A killed writer's log (WriterOptions::wal): the records of the chunk it had open, which
+  // go where the file stops. Stale when a complete record starts there (the chunk made it).
+  const std::string wp = path_ + ".wal";
+  std::FILE* f = std::fopen(wp.c_str(), "rb");
+  if (f == nullptr) return;
+  std::vector<std::uint8_t> head(kWalHeader);
+  const bool ok = std::fread(head.data(), 1, head.size(), f) == head.size() &&
+                  std::memcmp(head.data(), kWalMagic, sizeof kWalMagic) == 0;
+  ByteReader h(head.data(), head.size());
+  h.take(sizeof kWalMagic);
+  const std::uint64_t base = h.u64();
+  const std::uint64_t length = h.u64();
+  if (!ok || length == 0 || base < data_start_ || rep.good_bytes > base || length > (std::uint64_t{1} << 32)) {
+    std::fclose(f);
+    return;
+  }
+  std::vector<std::uint8_t> records(static_cast<std::size_t>(length));
+  const std::size_t got = std::fread(records.data(), 1, records.size(), f);
+  std::fclose(f);
+  records.resize(got);
+  ByteReader r(records.data(), records.size());
+  std::uint64_t n = 0;
+  bool go = true;
+  while (go && r.remaining() >= kRecordPrefix) {
+    const std::uint8_t c = r.u8();
+    const std::uint64_t l = r.u64();
+    if (l > r.remaining()) break;
+    const std::uint8_t* body = r.take(static_cast<std::size_t>(l));
+    go = handle(c, body, static_cast<std::size_t>(l), base);
+    ++n;
+  }
+  if (!go && (rep.corrupt || rep.stopped)) return;  // handle() said why
+  rep.wal_records = n;
+  rep.problem += "; the chunk that the writer had open (it was killed before closing it) read from " + wp + ": " +
+                 std::to_string(n) + " record(s), which no CRC covers" +
+                 (rep.good_bytes < base ? " (bytes " + std::to_string(rep.good_bytes) + ".." + std::to_string(base) +
+                                              " of the file before them are missing)"
+                                        : "");
 }
 
 }  // namespace dtr::mcap

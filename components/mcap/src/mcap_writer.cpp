@@ -21,6 +21,7 @@ constexpr std::uint64_t kMapWindow = 4u << 20;  // mapped writer: reserved and m
 McapWriter::~McapWriter() {
   if (is_open()) close();
   unmap();
+  wal_close(false);
 }
 
 void McapWriter::open(const std::string& path, const WriterOptions& options) {
@@ -59,11 +60,13 @@ void McapWriter::open(const std::string& path, const WriterOptions& options) {
   w.string(options_.library);
   w.end_record(at);
   if (!write_file(scratch_.data(), scratch_.size())) throw McapError(error_);
+  if (options_.wal && !wal_open()) throw McapError(error_);
 }
 
 bool McapWriter::fail(const std::string& what) {
   error_ = path_ + ": " + what;
   unmap();
+  wal_close(false);  // what it holds may still be read
   if (fd_ >= 0) {
     if (options_.mapped && ::ftruncate(fd_, static_cast<off_t>(offset_)) != 0) {
       // The reserved zeros stay; readers take them as the end of the data.
@@ -93,6 +96,69 @@ bool McapWriter::map_at(std::uint64_t at) {
   map_ = static_cast<std::uint8_t*>(p);
   map_start_ = start;
   return true;
+}
+
+namespace {
+void put_u64(std::uint8_t* at, std::uint64_t v) noexcept {
+  for (int i = 0; i < 8; ++i) at[i] = static_cast<std::uint8_t>(v >> (8 * i));
+}
+}  // namespace
+
+bool McapWriter::wal_open() {
+  const std::string wp = path_ + ".wal";
+  wal_fd_ = ::open(wp.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (wal_fd_ < 0) return fail("cannot create " + wp + ": " + std::strerror(errno));
+  // A chunk's records: up to chunk_size plus the message that passed it.
+  const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  std::size_t cap = kWalHeader + options_.chunk_size + (4u << 20);
+  cap = (cap + page - 1) / page * page;
+  if (const int e = ::posix_fallocate(wal_fd_, 0, static_cast<off_t>(cap)); e != 0) {
+    return fail("cannot reserve " + std::to_string(cap) + " bytes for " + wp + ": " + std::strerror(e));
+  }
+  void* p = ::mmap(nullptr, cap, PROT_READ | PROT_WRITE, MAP_SHARED, wal_fd_, 0);
+  if (p == MAP_FAILED) return fail("cannot map " + wp + ": " + std::strerror(errno));
+  wal_map_ = static_cast<std::uint8_t*>(p);
+  wal_cap_ = cap;
+  std::memcpy(wal_map_, kWalMagic, sizeof kWalMagic);
+  wal_reset();
+  return true;
+}
+
+void McapWriter::wal_reset() noexcept {
+  if (wal_map_ == nullptr) return;
+  put_u64(wal_map_ + 16, 0);  // empty first: a kill from here on finds nothing to replay
+  std::atomic_signal_fence(std::memory_order_seq_cst);
+  put_u64(wal_map_ + 8, offset_);
+  wal_len_ = 0;
+}
+
+bool McapWriter::wal_append(const std::uint8_t* data, std::size_t size) {
+  if (wal_map_ == nullptr) return true;
+  if (kWalHeader + wal_len_ + size > wal_cap_) {
+    // Larger than the chunk's worst case (a message of megabytes): grow the file and map.
+    const std::size_t cap = (kWalHeader + wal_len_ + size) * 2;
+    if (const int e = ::posix_fallocate(wal_fd_, 0, static_cast<off_t>(cap)); e != 0) {
+      return fail("cannot grow " + path_ + ".wal: " + std::strerror(e));
+    }
+    void* p = ::mremap(wal_map_, wal_cap_, cap, MREMAP_MAYMOVE);
+    if (p == MAP_FAILED) return fail("cannot map " + path_ + ".wal: " + std::strerror(errno));
+    wal_map_ = static_cast<std::uint8_t*>(p);
+    wal_cap_ = cap;
+  }
+  if (wal_len_ == 0) put_u64(wal_map_ + 8, offset_);  // the open chunk will start here
+  std::memcpy(wal_map_ + kWalHeader + wal_len_, data, size);
+  wal_len_ += size;
+  std::atomic_signal_fence(std::memory_order_seq_cst);  // the record before its length
+  put_u64(wal_map_ + 16, wal_len_);
+  return true;
+}
+
+void McapWriter::wal_close(bool remove) noexcept {
+  if (wal_map_ != nullptr) ::munmap(wal_map_, wal_cap_);
+  wal_map_ = nullptr;
+  if (wal_fd_ >= 0) ::close(wal_fd_);
+  wal_fd_ = -1;
+  if (remove) ::unlink((path_ + ".wal").c_str());
 }
 
 bool McapWriter::write_file(const std::uint8_t* data, std::size_t size, bool data_section) {
@@ -188,6 +254,7 @@ std::uint16_t McapWriter::add_schema(const std::string& name, const std::string&
   const std::size_t before = chunk_.size();
   append_schema(s, chunk_);
   chunk_bytes_ += chunk_.size() - before;
+  if (!wal_append(chunk_.data() + before, chunk_.size() - before)) throw McapError(error_);
   schemas_.push_back(std::move(s));
   return schemas_.back().id;
 }
@@ -203,6 +270,7 @@ std::uint16_t McapWriter::add_channel(std::uint16_t schema_id, const std::string
   const std::size_t before = chunk_.size();
   append_channel(c, chunk_);
   chunk_bytes_ += chunk_.size() - before;
+  if (!wal_append(chunk_.data() + before, chunk_.size() - before)) throw McapError(error_);
   channels_.push_back(std::move(c));
   return channels_.back().id;
 }
@@ -230,9 +298,15 @@ bool McapWriter::write_message(std::uint16_t channel_id, std::uint32_t sequence,
   le(11, sequence, 4);
   le(15, log_time, 8);
   le(23, publish_time, 8);
+  if (wal_map_ != nullptr && kWalHeader + wal_len_ + sizeof head + size > wal_cap_ && !chunk_.empty()) {
+    if (!flush_chunk()) return false;  // keeps a chunk within what the log maps
+  }
   chunk_.insert(chunk_.end(), head, head + sizeof head);
   chunk_.insert(chunk_.end(), data, data + size);
   chunk_bytes_ += sizeof head + size;
+  if (wal_map_ != nullptr && !wal_append(chunk_.data() + chunk_.size() - sizeof head - size, sizeof head + size)) {
+    return false;
+  }
   if (index_.size() <= channel_id) index_.resize(channel_id + 1u);
   index_[channel_id].emplace_back(log_time, offset);
   if (!chunk_has_messages_) {
@@ -377,6 +451,7 @@ bool McapWriter::flush_streamed_chunk() {
   ++stats_.chunk_count;
   chunk_bytes_ = 0;
   chunk_has_messages_ = false;
+  wal_reset();
   return true;
 }
 
@@ -450,6 +525,7 @@ bool McapWriter::flush_chunk() {
   chunk_.clear();
   chunk_bytes_ = 0;
   chunk_has_messages_ = false;
+  wal_reset();  // after the chunk is in the file: a kill before finds it there (the log is then stale)
   return true;
 }
 
@@ -457,7 +533,8 @@ bool McapWriter::add_metadata(const std::string& name, const StringMap& metadata
   // Outside chunks; an unstreamed open chunk stays in memory and follows (its Schema and
   // Channel records still come before its messages); a streamed one closes first.
   if (!is_open()) return false;
-  if (streaming_ && !flush_chunk()) return false;
+  // The log's records go where the open chunk will: nothing else may come first.
+  if ((streaming_ || (wal_map_ != nullptr && !chunk_.empty())) && !flush_chunk()) return false;
   scratch_.clear();
   ByteWriter w(scratch_);
   const std::size_t at = w.begin_record(op(Opcode::metadata));
@@ -473,7 +550,7 @@ bool McapWriter::add_attachment(const std::string& name, const std::string& medi
                                 std::uint64_t log_time, std::uint64_t create_time,
                                 const std::string& data) {
   if (!is_open()) return false;
-  if (streaming_ && !flush_chunk()) return false;
+  if ((streaming_ || (wal_map_ != nullptr && !chunk_.empty())) && !flush_chunk()) return false;
   scratch_.clear();
   ByteWriter w(scratch_);
   const std::size_t at = w.begin_record(op(Opcode::attachment));
@@ -600,6 +677,7 @@ bool McapWriter::close() {
     return false;
   }
   fd_ = -1;
+  wal_close(true);
   return true;
 }
 

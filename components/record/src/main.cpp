@@ -2,8 +2,8 @@
 // schema encoding omgidl (flattened IDL of each type), message encoding cdr (the
 // serialized payload exactly as received), channel metadata with the topic's QoS. Counts
 // every sample and every sequence gap; survives kill -9 without losing a sample it took:
-// each batch of samples goes into the file (the page cache) as it arrives, into the chunk
-// open at the time (McapWriter::commit), and McapReader recovers that chunk. Also records the Foxglove schema channels of the 3D picture
+// each record of the open chunk also goes into FILE.wal as it arrives (a shared mapping:
+// the page cache holds it), and McapReader reads it after the file's last complete chunk. Also records the Foxglove schema channels of the 3D picture
 // (dtr/foxglove/*: frame transforms, laser scans, legs, desired path; dtr::foxglove_scene),
 // made from the recorded samples, subject to the same --topics / --exclude.
 #include <CLI/CLI.hpp>
@@ -102,7 +102,7 @@ class RecordNode : public Component {
     ro.writer.chunk_size = cfg_.chunk_size_kb * 1024;
     ro.writer.max_chunk_duration_ns = static_cast<std::uint64_t>(cfg_.chunk_max_duration_s * 1e9);
     ro.writer.library = "dtr-record 0.1";
-    ro.writer.mapped = true;  // a commit per batch is a memcpy into the page cache, no system call
+    ro.writer.wal = true;  // every record into the page cache as it arrives (a memcpy, no system call)
     ro.split_bytes = static_cast<std::uint64_t>(cfg_.split_size_mb * 1e6);
     ro.split_duration_ns = static_cast<std::uint64_t>(cfg_.split_duration_s * 1e9);
     for (const auto& path : o_.attach) {
@@ -150,8 +150,6 @@ class RecordNode : public Component {
     ProgressLine progress;  // on a terminal only
     while (!StopSignal::requested() && !(end > 0 && wall_time_ns() >= end)) {
       loop_.spin_once(std::chrono::milliseconds(20));
-      // Every sample of the batch into the page cache now: a SIGKILL from here loses none.
-      if (error_.empty() && !recording_->commit()) error_ = recording_->error();
       if (!error_.empty()) break;
       const std::int64_t now = wall_time_ns();
       if (!recording_->tick(static_cast<std::uint64_t>(now))) {
@@ -183,7 +181,6 @@ class RecordNode : public Component {
     // (--duration or SIGINT) before the traffic did.
     const std::int64_t drain_end = wall_time_ns() + 500'000'000;
     while (error_.empty() && wall_time_ns() < drain_end && loop_.spin_once(std::chrono::milliseconds(0)) > 0) {
-      if (!recording_->commit()) error_ = recording_->error();
     }
     if (!error_.empty()) {
       std::fprintf(stderr, "dtr-record: error: %s\n", error_.c_str());

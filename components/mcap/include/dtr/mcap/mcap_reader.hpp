@@ -9,7 +9,9 @@
 // says what happened and where in ReadReport. A damaged file never throws and never reads
 // out of bounds. The chunk a killed writer had open (streamed by McapWriter::commit, its
 // lengths still kOpenChunkLength) is read up to its last complete record (no CRC covers
-// those; ReadReport says so), so a SIGKILL loses nothing the writer had committed.
+// those; ReadReport says so), so a SIGKILL loses nothing the writer had committed; so is
+// the chunk a writer with WriterOptions::wal had open, from PATH.wal, after the file's last
+// complete record (unless a complete record starts where the log's records go).
 #include <cstdint>
 #include <cstdio>
 #include <functional>
@@ -47,6 +49,7 @@ struct ReadReport {
   std::uint64_t messages = 0;      // messages delivered
   std::uint64_t chunks = 0;        // chunks read (decompressed) or skipped by time
   bool data_crc_checked = false;   // every data byte was read and the Data End CRC matched
+  std::uint64_t wal_records = 0;   // records read from PATH.wal (a killed writer's open chunk)
   bool ok() const noexcept { return data_end && !corrupt; }
 };
 
@@ -89,6 +92,8 @@ class McapReader {
  private:
   bool read_at(std::uint64_t offset, std::size_t size, std::vector<std::uint8_t>& out);
   void load_summary();
+  template <typename Handle>
+  void read_wal(ReadReport& rep, Handle& handle);
   std::string add_schema(const Schema& s, std::uint64_t at);
   std::string add_channel(const Channel& c, std::uint64_t at);
 

@@ -38,6 +38,11 @@ struct WriterOptions {
   // The file is cut to its size when it closes; a killed writer leaves the reserved rest
   // as zeros, which McapReader reads as the end of the data.
   bool mapped = false;
+  // Every record of the open chunk also goes, as it is appended, into PATH.wal through a
+  // shared mapping (a memcpy: the page cache holds it at once, no system call); the chunks
+  // are written whole as without it. A killed writer's PATH.wal holds the chunk it had open,
+  // which McapReader reads after the file's last complete chunk. Removed by close().
+  bool wal = false;
 };
 
 class McapWriter {
@@ -95,6 +100,10 @@ class McapWriter {
   bool pwrite_file(const std::uint8_t* data, std::size_t size, std::uint64_t at);
   bool map_at(std::uint64_t at);
   void unmap() noexcept;
+  bool wal_open();
+  bool wal_append(const std::uint8_t* data, std::size_t size);
+  void wal_reset() noexcept;
+  void wal_close(bool remove) noexcept;
   bool flush_streamed_chunk();
   void append_chunk_header(std::vector<std::uint8_t>& out, std::uint64_t start, std::uint64_t end,
                            std::uint64_t uncompressed, std::uint32_t crc, const std::string& field,
@@ -106,6 +115,10 @@ class McapWriter {
   int fd_ = -1;
   std::uint8_t* map_ = nullptr;  // options_.mapped: the window [map_start_, map_start_ + kMapWindow)
   std::uint64_t map_start_ = 0;
+  int wal_fd_ = -1;               // options_.wal: PATH.wal, mapped at wal_map_ (wal_cap_ bytes)
+  std::uint8_t* wal_map_ = nullptr;
+  std::size_t wal_cap_ = 0;
+  std::uint64_t wal_len_ = 0;     // record bytes in it (after its header)
   std::string path_;
   WriterOptions options_;
   std::string error_;

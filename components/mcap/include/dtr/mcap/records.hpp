@@ -22,6 +22,11 @@ inline constexpr std::size_t kFooterContent = 20;
 // that never ends, so a standard stream reader stops before it (JavaScript's largest exact
 // integer, which @mcap/core still takes as a length); McapReader recovers its records.
 inline constexpr std::uint64_t kOpenChunkLength = (std::uint64_t{1} << 53) - 1;
+// PATH.wal of a writer with WriterOptions::wal: this magic, u64 the offset in PATH where the
+// open chunk goes, u64 the bytes of records that follow the 32-byte header (written after
+// them), u64 reserved; then the open chunk's records as they were appended.
+inline constexpr unsigned char kWalMagic[8] = {'D', 'T', 'R', 'W', 'A', 'L', '0', '1'};
+inline constexpr std::size_t kWalHeader = 32;
 inline constexpr std::size_t kFooterAndMagic = kRecordPrefix + kFooterContent + sizeof(kMagic);
 
 enum class Opcode : std::uint8_t {
