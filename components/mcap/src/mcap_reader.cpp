@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cinttypes>
 #include <cstring>
@@ -310,6 +311,7 @@ ReadReport McapReader::read(const std::function<bool(const MessageView&)>& on_me
   }
   std::uint64_t pos = data_start_;
   rep.good_bytes = pos;
+  bool open_chunk_read = false;
   auto fail = [&](bool truncated, const std::string& what) {
     (truncated ? rep.truncated : rep.corrupt) = true;
     rep.problem = path_ + ": " + what;
@@ -396,6 +398,83 @@ ReadReport McapReader::read(const std::function<bool(const MessageView&)>& on_me
     const std::uint8_t code = pr.u8();
     const std::uint64_t len = pr.u64();
     const std::uint64_t avail = size_ - pos - kRecordPrefix;
+    if (code == 0 && len == 0) {
+      // Opcode 0 is no record: the space a mapped writer reserved ahead and did not fill.
+      fail(true, "truncated " + at_byte(pos) + ": zeros from here on (space the writer reserved; it did "
+                 "not finish, e.g. it was killed); read up to the last complete record");
+      break;
+    }
+    if (code == op(Opcode::chunk) && len == kOpenChunkLength) {
+      // The chunk a writer streamed into the file (McapWriter::commit) and never closed: it
+      // was killed. Its records up to the last complete one are what it had committed.
+      if (avail > options.max_chunk_bytes) {
+        fail(false, "the open Chunk " + at_byte(pos) + " holds " + std::to_string(avail) +
+                        " bytes, more than the reader's maximum of " + std::to_string(options.max_chunk_bytes));
+        break;
+      }
+      // The header first (a mapped writer's file goes on with reserved zeros: read only the
+      // committed bytes its records length counts).
+      std::size_t want = static_cast<std::size_t>(avail);
+      if (read_at(pos + kRecordPrefix, std::min<std::size_t>(want, 4096), record_)) {
+        ByteReader h(record_.data(), record_.size());
+        h.u64();
+        h.u64();
+        h.u64();
+        h.u32();
+        h.string();
+        const std::uint64_t committed = h.u64();
+        const std::size_t head = record_.size() - h.remaining();
+        if (!h.failed() && committed != kOpenChunkLength && committed < avail - head) {
+          want = head + static_cast<std::size_t>(committed);
+        }
+      }
+      if (!read_at(pos + kRecordPrefix, want, record_)) {
+        fail(true, "read error " + at_byte(pos));
+        break;
+      }
+      ByteReader b(record_.data(), record_.size());
+      b.u64();
+      b.u64();
+      const std::uint64_t usize = b.u64();
+      b.u32();
+      const std::string compression = b.string();
+      const std::uint64_t rlen = b.u64();
+      if (b.failed()) {
+        fail(true, "truncated " + at_byte(pos) + ": the file ends inside the header of the chunk the writer had open");
+        break;
+      }
+      if (usize != kOpenChunkLength) {
+        fail(false, "malformed Chunk record " + at_byte(pos) + " (open length, closed uncompressed size)");
+        break;
+      }
+      // A mapped writer's records length counts the bytes it committed (zeros follow).
+      const std::size_t body = rlen < b.remaining() ? static_cast<std::size_t>(rlen) : b.remaining();
+      const std::string err = codec_.decompress_prefix(compression, b.position(), body, chunk_,
+                                                       options.max_chunk_bytes);
+      open_chunk_read = true;
+      ++rep.chunks;
+      ByteReader inner(chunk_.data(), chunk_.size());
+      std::uint64_t records = 0;
+      bool go = true;
+      while (go && inner.remaining() >= kRecordPrefix) {
+        const std::uint8_t c = inner.u8();
+        const std::uint64_t l = inner.u64();
+        if (l > inner.remaining()) break;  // the record the writer was killed in (or an uncommitted tail)
+        const std::uint8_t* body = inner.take(static_cast<std::size_t>(l));
+        go = handle(c, body, static_cast<std::size_t>(l), pos);
+        ++records;
+      }
+      if (!go) break;
+      const std::string what = "the file ends inside the chunk " + at_byte(pos) +
+                               " that the writer had open (it was killed before closing it): read its " +
+                               std::to_string(records) + " complete record(s), which no CRC covers";
+      if (!err.empty()) {
+        fail(false, what + "; then " + err);
+      } else {
+        fail(true, "truncated: " + what);
+      }
+      break;
+    }
     if (len > avail) {
       fail(true, std::string("truncated ") + at_byte(pos) + ": the file ends inside a " +
                      opcode_name(code) + " record (" + std::to_string(len) + " bytes, " +
@@ -575,7 +654,50 @@ ReadReport McapReader::read(const std::function<bool(const MessageView&)>& on_me
     pos = body_at + len;
     rep.good_bytes = pos;
   }
+  if (rep.truncated && !rep.corrupt && !rep.stopped && !open_chunk_read) read_wal(rep, handle);
   return rep;
+}
+
+template <typename Handle>
+void McapReader::read_wal(ReadReport& rep, Handle& handle) {
+  // A killed writer's log (WriterOptions::wal): the records of the chunk it had open, which
+  // go where the file stops. Stale when a complete record starts there (the chunk made it).
+  const std::string wp = path_ + ".wal";
+  std::FILE* f = std::fopen(wp.c_str(), "rb");
+  if (f == nullptr) return;
+  std::vector<std::uint8_t> head(kWalHeader);
+  const bool ok = std::fread(head.data(), 1, head.size(), f) == head.size() &&
+                  std::memcmp(head.data(), kWalMagic, sizeof kWalMagic) == 0;
+  ByteReader h(head.data(), head.size());
+  h.take(sizeof kWalMagic);
+  const std::uint64_t base = h.u64();
+  const std::uint64_t length = h.u64();
+  if (!ok || length == 0 || base < data_start_ || rep.good_bytes > base || length > (std::uint64_t{1} << 32)) {
+    std::fclose(f);
+    return;
+  }
+  std::vector<std::uint8_t> records(static_cast<std::size_t>(length));
+  const std::size_t got = std::fread(records.data(), 1, records.size(), f);
+  std::fclose(f);
+  records.resize(got);
+  ByteReader r(records.data(), records.size());
+  std::uint64_t n = 0;
+  bool go = true;
+  while (go && r.remaining() >= kRecordPrefix) {
+    const std::uint8_t c = r.u8();
+    const std::uint64_t l = r.u64();
+    if (l > r.remaining()) break;
+    const std::uint8_t* body = r.take(static_cast<std::size_t>(l));
+    go = handle(c, body, static_cast<std::size_t>(l), base);
+    ++n;
+  }
+  if (!go && (rep.corrupt || rep.stopped)) return;  // handle() said why
+  rep.wal_records = n;
+  rep.problem += "; the chunk that the writer had open (it was killed before closing it) read from " + wp + ": " +
+                 std::to_string(n) + " record(s), which no CRC covers" +
+                 (rep.good_bytes < base ? " (bytes " + std::to_string(rep.good_bytes) + ".." + std::to_string(base) +
+                                              " of the file before them are missing)"
+                                        : "");
 }
 
 }  // namespace dtr::mcap
