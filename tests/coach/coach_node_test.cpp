@@ -265,11 +265,46 @@ TEST_F(CoachNodeTest, PracticeRecordsCoupleStatesLostOnTheWay) {
     s.header().source("dtr-admittance");
     node.on_couple_state(s);
   }
-  ASSERT_TRUE(node.on_figure_event(event(msg::FIGURE_END, msg::FIG_FORWARD, 200), gains_, feedback_).scored);
+  // The end at the stamp of the state after the last one (110): none missed at the tail.
+  ASSERT_TRUE(node.on_figure_event(event(msg::FIGURE_END, msg::FIG_FORWARD, 110), gains_, feedback_).scored);
   const auto rows = store.practices(node.student().id);
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].result.samples, 5u);
   EXPECT_EQ(rows[0].result.missed, 4u);
+}
+
+// A loss across a figure's start counts only the states stamped from the start on (the ones
+// before it are the idle stream's or the previous figure's), and states missed after the last
+// one received before the end are counted at the end (coach_kill once saw 70 of 58 states, and
+// another time 39 of 41, under load).
+TEST_F(CoachNodeTest, CoupleStatesLostAcrossTheFigureEdgesAreCountedForTheFigureTheyBelongTo) {
+  CoachStore store(db_);
+  CoachNode node(cfg_, store, "ana", 1000);
+  auto send = [&](std::uint64_t seq) {
+    auto s = state(0.09, 10 * static_cast<std::int64_t>(seq));  // seq n at stamp 10 n
+    s.header().seq(seq);
+    s.header().source("dtr-admittance");
+    node.on_couple_state(s);
+  };
+  for (std::uint64_t seq = 1; seq <= 5; ++seq) send(seq);  // idle, before the figure
+  // Start at 100 (seq 10's stamp); seq 6..11 lost: 6..9 before the start, 10 and 11 its own.
+  node.on_figure_event(event(msg::FIGURE_START, msg::FIG_FORWARD, 100), gains_, feedback_);
+  for (std::uint64_t seq = 12; seq <= 40; ++seq) send(seq);
+  // seq 41..44 lost at the tail; the end at 450 (seq 45's stamp): [100, 450) holds 10..44.
+  ASSERT_TRUE(node.on_figure_event(event(msg::FIGURE_END, msg::FIG_FORWARD, 450), gains_, feedback_).scored);
+  // The next state received after the end: its gap (41..45) is not the closed figure's again,
+  // nor the next figure's, which starts after it.
+  send(46);
+  node.on_figure_event(event(msg::FIGURE_START, msg::FIG_FORWARD, 470), gains_, feedback_);
+  for (std::uint64_t seq = 47; seq <= 60; ++seq) send(seq);
+  ASSERT_TRUE(node.on_figure_event(event(msg::FIGURE_END, msg::FIG_FORWARD, 610), gains_, feedback_).scored);
+  const auto rows = store.practices(node.student().id);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].result.samples, 29u);  // 12..40
+  EXPECT_EQ(rows[0].result.missed, 6u);    // 10, 11 and 41..44
+  EXPECT_EQ(rows[0].result.samples + rows[0].result.missed, 35u);  // 10..44
+  EXPECT_EQ(rows[1].result.samples, 14u);  // 47..60
+  EXPECT_EQ(rows[1].result.missed, 0u);
 }
 
 }  // namespace

@@ -3,8 +3,9 @@
 # security_*, interop_*, version_*; their labels too.
 
 # The typed exchange of every topic between two processes (QoS against the topic table) and
-# the write timing; one test binary per file, as in tests/common.
-foreach(name dds_exchange write_timing)
+# the write timing; the health-counter table on the real HealthReporter; one test binary per
+# file, as in tests/common.
+foreach(name dds_exchange write_timing health_counters)
   dtr_add_test(common_${name} SOURCES ${name}_test.cpp DEPS dtr::dds dtr::testing LABELS common)
 endforeach()
 

@@ -90,12 +90,28 @@ void CoachNode::initial_outputs(std::int64_t now_ns, msg::AdmittanceGains& gains
 const char* CoachNode::on_couple_state(const msg::CoupleState& s) noexcept {
   gap_open_ = false;  // the first couple state after a restart gap: reception goes on from here
   const auto& h = s.header();
-  if (have_couple_ && h.source() == last_couple_source_ && h.seq() > last_couple_seq_ + 1 &&
-      coach_.figure_open()) {
-    figure_missed_ += h.seq() - last_couple_seq_ - 1;
+  const bool same_writer = have_couple_ && h.source() == last_couple_source_ && h.seq() > last_couple_seq_;
+  if (same_writer && h.seq() == last_couple_seq_ + 1 && h.stamp_ns() > last_couple_stamp_ns_) {
+    couple_period_ns_ = h.stamp_ns() - last_couple_stamp_ns_;
+  }
+  if (same_writer && h.seq() > last_couple_seq_ + 1 && coach_.figure_open()) {
+    // Missed state k of n sits at last + k (this - last) / (n + 1): those stamped before the
+    // figure's start are not its own (the previous figure's tail was counted at its end).
+    const std::uint64_t n = h.seq() - last_couple_seq_ - 1;
+    const double step = static_cast<double>(h.stamp_ns() - last_couple_stamp_ns_) / static_cast<double>(n + 1);
+    std::uint64_t own = 0;
+    for (std::uint64_t k = 1; k <= n; ++k) {
+      if (static_cast<double>(last_couple_stamp_ns_) + static_cast<double>(k) * step >=
+          static_cast<double>(figure_start_ns_)) {
+        own = n - k + 1;
+        break;
+      }
+    }
+    figure_missed_ += own;
   }
   have_couple_ = true;
   last_couple_seq_ = h.seq();
+  last_couple_stamp_ns_ = h.stamp_ns();
   last_couple_source_ = h.source();
   if (const char* e = validate_message(s)) {
     ++rejected_samples_;
@@ -191,6 +207,7 @@ NodeEventResult CoachNode::on_figure_event(const msg::FigureEvent& e, msg::Admit
     figure_incomplete_ = gap_open_ && t < gap_to_ns_ - gap_period_ns_ / 2;
     open_across_gap_ = false;
     figure_missed_ = 0;
+    figure_start_ns_ = t;
     if (st != CoachStatus::ok) out.rejected = status_reason(st);  // the open one was dropped
     return out;
   }
@@ -217,6 +234,13 @@ NodeEventResult CoachNode::on_figure_event(const msg::FigureEvent& e, msg::Admit
     return lose(e, status_reason(st), open);
   }
   out.scored = true;
+  // The states after the last one received and before the end (stamped in [start, end)),
+  // missed: the next one received comes after this end, so no gap has counted them yet.
+  if (have_couple_ && couple_period_ns_ > 0 && last_couple_stamp_ns_ >= figure_start_ns_ &&
+      t > last_couple_stamp_ns_) {
+    const std::int64_t expected = (t - last_couple_stamp_ns_ + couple_period_ns_ / 2) / couple_period_ns_;
+    if (expected > 1) figure_missed_ += static_cast<std::uint64_t>(expected - 1);
+  }
   r.missed = figure_missed_;
   figure_missed_ = 0;
   FigureEndId id;

@@ -79,9 +79,15 @@ class CoachNode {
   std::int64_t gap_period_ns_ = 0;  // couple period (0: unknown)
   bool figure_incomplete_ = false;  // the open figure started inside a restart gap
   bool open_across_gap_ = false;    // the open figure was open when a restart gap began
-  // Couple states lost on the way (seq gaps of one writer) while the figure was open.
+  // Couple states lost on the way (seq gaps of one writer) that belong to the open figure:
+  // each missed state's stamp is placed between its neighbours' (the stream is periodic), so
+  // a gap across the figure's start counts only the states stamped in [start, end), and the
+  // states missed after the last one received before the end are counted at the end.
   bool have_couple_ = false;
   std::uint64_t last_couple_seq_ = 0;
+  std::int64_t last_couple_stamp_ns_ = 0;
+  std::int64_t couple_period_ns_ = 0;  // from the last two states received in a row (0: unknown)
+  std::int64_t figure_start_ns_ = 0;
   eprosima::fastrtps::fixed_string<31> last_couple_source_;
   std::uint64_t figure_missed_ = 0;
   NodeEventResult lose(const msg::FigureEvent& e, const char* reason,
