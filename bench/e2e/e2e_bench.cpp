@@ -467,7 +467,8 @@ int main(int argc, char** argv) {
                   "  N: measurement window (default 60; the figures need >= 60, shorter is a smoke run)\n"
                   "  FILE: the Fast DDS profiles of the lesson and the observers (default config/qos/loopback.xml)\n"
                   "  --no-data-sharing: FILE with <data_sharing> OFF in every endpoint profile (the option of\n"
-                  "    shared-memory transport only; Fast DDS uses data sharing for bounded types by default)\n");
+                  "    the UDP transport only, since config/qos/loopback.xml has no shared-memory transport;\n"
+                  "    Fast DDS uses data sharing for bounded types by default)\n");
       return 0;
     } else {
       std::fprintf(stderr, "bench_e2e: unknown argument '%s' (see --help)\n", argv[i]);
