@@ -425,30 +425,7 @@ bool McapWriter::flush_streamed_chunk() {
   streaming_ = false;
   chunk_.clear();
 
-  scratch_.clear();
-  ByteWriter w(scratch_);
-  const std::uint64_t index_start = offset_;
-  for (std::size_t channel = 0; channel < index_.size(); ++channel) {
-    auto& entries = index_[channel];
-    if (entries.empty()) continue;
-    ci.message_index_offsets[static_cast<std::uint16_t>(channel)] = index_start + scratch_.size();
-    const std::size_t at = w.begin_record(op(Opcode::message_index));
-    w.u16(static_cast<std::uint16_t>(channel));
-    w.u32(static_cast<std::uint32_t>(entries.size() * 16));
-    for (const auto& [t, off] : entries) {
-      w.u64(t);
-      w.u64(off);
-    }
-    w.end_record(at);
-    entries.clear();
-  }
-  ci.message_index_length = scratch_.size();
-  if (!scratch_.empty() && !write_file(scratch_.data(), scratch_.size())) return false;
-  if (options_.sync_chunks && ::fdatasync(fd_) != 0) {
-    return fail(std::string("fdatasync failed: ") + std::strerror(errno));
-  }
-  chunk_indexes_.push_back(std::move(ci));
-  ++stats_.chunk_count;
+  if (!write_message_indexes(ci)) return false;
   chunk_bytes_ = 0;
   chunk_has_messages_ = false;
   wal_reset();
@@ -499,7 +476,19 @@ bool McapWriter::flush_chunk() {
   if (!write_file(body, body_size)) return false;
   ci.chunk_length = kRecordPrefix + content;
 
+  if (!write_message_indexes(ci)) return false;
+  chunk_.clear();
+  chunk_bytes_ = 0;
+  chunk_has_messages_ = false;
+  wal_reset();  // after the chunk is in the file: a kill before finds it there (the log is then stale)
+  return true;
+}
+
+// After a chunk: its Message Index records (one per channel it holds), the optional
+// fdatasync, and its Chunk Index entry for the summary. Both ways of closing a chunk end so.
+bool McapWriter::write_message_indexes(ChunkIndex& ci) {
   scratch_.clear();
+  ByteWriter w(scratch_);
   const std::uint64_t index_start = offset_;
   for (std::size_t channel = 0; channel < index_.size(); ++channel) {
     auto& entries = index_[channel];
@@ -522,10 +511,6 @@ bool McapWriter::flush_chunk() {
   }
   chunk_indexes_.push_back(std::move(ci));
   ++stats_.chunk_count;
-  chunk_.clear();
-  chunk_bytes_ = 0;
-  chunk_has_messages_ = false;
-  wal_reset();  // after the chunk is in the file: a kill before finds it there (the log is then stale)
   return true;
 }
 

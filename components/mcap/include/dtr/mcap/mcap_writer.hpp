@@ -103,6 +103,7 @@ class McapWriter {
   bool wal_open();
   bool wal_append(const std::uint8_t* data, std::size_t size);
   void wal_reset() noexcept;
+  bool write_message_indexes(ChunkIndex& ci);
   void wal_close(bool remove) noexcept;
   bool flush_streamed_chunk();
   void append_chunk_header(std::vector<std::uint8_t>& out, std::uint64_t start, std::uint64_t end,
